@@ -1,0 +1,29 @@
+//! The `sluice` command line: `run`, `bench`.
+
+pub mod bench;
+pub mod run;
+
+use clap::{Parser, Subcommand};
+use std::path::PathBuf;
+
+#[derive(Parser, Debug)]
+#[command(name = "sluice", version, about = "Riemann-SPH sandbox for free-surface flow")]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Option<Command>,
+}
+
+#[derive(Subcommand, Debug)]
+pub enum Command {
+    /// Run a scene: headless, writing frames, probe CSVs and summary.json to --out.
+    Run(run::RunArgs),
+    /// Fixed benchmark cases: throughput, time to solution and stage shares.
+    Bench(bench::BenchArgs),
+}
+
+/// The scene a bare `sluice` runs.
+pub const DEFAULT_SCENE: &str = "scenes/dam_break_obstacle_2d.ron";
+
+pub fn default_out_dir(scene: &std::path::Path) -> PathBuf {
+    PathBuf::from("out").join(scene.file_stem().unwrap_or_default())
+}

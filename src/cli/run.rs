@@ -1,0 +1,183 @@
+//! `sluice run SCENE`: a headless run with a progress bar, frames, probes and a summary.
+
+use crate::output::ExportPlugin;
+use crate::output::export::{ExportLog, write_final_outputs};
+use crate::scene::{FrameFormat, SceneSpec, load_scene};
+use crate::sim::{SimClock, SimStatus, headless_app, run_headless};
+use bevy::prelude::*;
+use clap::Args;
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+#[derive(Args, Debug, Clone)]
+pub struct RunArgs {
+    /// Scene file (RON).
+    pub scene: PathBuf,
+    /// Run without a window (the only mode this build has; accepted for scripts).
+    #[arg(long)]
+    pub headless: bool,
+    /// Stop at this simulated time [s] instead of the scene's end_time.
+    #[arg(long)]
+    pub until: Option<f64>,
+    /// Output directory (default out/<scene name>).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Override a scene field by path, e.g. --set particle_spacing=0.004 (repeatable).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub overrides: Vec<String>,
+    /// Particle frame format (default: the scene's output.format).
+    #[arg(long)]
+    pub format: Option<FrameFormat>,
+    /// Threads for the solver (default: all cores).
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// Write into an output directory that already holds results.
+    #[arg(long)]
+    pub force: bool,
+    /// No progress output.
+    #[arg(long, short)]
+    pub quiet: bool,
+}
+
+/// Runs `args`; returns the process exit code.
+pub fn run(args: &RunArgs) -> i32 {
+    let mut scene = match load_scene(&args.scene, &args.overrides) {
+        Ok(s) => s,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return 2;
+        }
+    };
+    if let Some(f) = args.format {
+        scene.output.format = f;
+    }
+    if !args.headless && cfg!(feature = "gui") {
+        eprintln!("note: the window front end is not part of this build yet; running headless (pass --headless to silence this)");
+    }
+    let out = args.out.clone().unwrap_or_else(|| super::default_out_dir(&args.scene));
+    if let Err(msg) = prepare_out_dir(&out, args.force) {
+        eprintln!("error: {msg}");
+        return 2;
+    }
+    match scene.dimension {
+        1 => run_dim::<1>(scene, &out, args),
+        2 => run_dim::<2>(scene, &out, args),
+        _ => run_dim::<3>(scene, &out, args),
+    }
+}
+
+/// Refuses to mix results: an existing, non-empty directory needs --force, which then removes the
+/// files a previous run wrote there (frames, index, probes, summary) and nothing else.
+fn prepare_out_dir(out: &Path, force: bool) -> Result<(), String> {
+    if out.exists() && std::fs::read_dir(out).map(|mut d| d.next().is_some()).unwrap_or(false) {
+        if !force {
+            return Err(format!("{} already holds results; pass --force to overwrite or choose --out", out.display()));
+        }
+        let entries = std::fs::read_dir(out).map_err(|e| format!("cannot read {}: {e}", out.display()))?;
+        for entry in entries.flatten() {
+            let name = entry.file_name().to_string_lossy().into_owned();
+            let ours = (name.starts_with("frame_") || name.starts_with("probe_"))
+                || name == "particles.pvd"
+                || name == "summary.json";
+            if ours {
+                std::fs::remove_file(entry.path()).map_err(|e| format!("cannot remove {name}: {e}"))?;
+            }
+        }
+    }
+    std::fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))
+}
+
+fn progress_bar(quiet: bool, end: f64) -> Option<ProgressBar> {
+    if quiet {
+        return None;
+    }
+    let bar = ProgressBar::new(1000);
+    if std::io::stderr().is_terminal() {
+        bar.set_style(
+            ProgressStyle::with_template("{bar:30} t = {msg} ETA {eta}").expect("valid template"),
+        );
+    } else {
+        // Not a terminal: plain lines from the caller, no bar.
+        bar.set_draw_target(ProgressDrawTarget::hidden());
+    }
+    let _ = end;
+    Some(bar)
+}
+
+fn run_dim<const D: usize>(scene: SceneSpec, out: &Path, args: &RunArgs) -> i32 {
+    let end = args.until.map(|u| u.min(scene.end_time)).unwrap_or(scene.end_time);
+    let name = scene.name.clone();
+    let format = scene.output.format;
+    let mut app = headless_app(scene, args.threads);
+    app.add_plugins(ExportPlugin::<D> { dir: out.to_owned(), format });
+    crate::sim::app::ready(&mut app);
+    let n = app.world().resource::<crate::sim::SphState<D>>().particles.len();
+    if !args.quiet {
+        eprintln!("sluice: {name}: {n} particles, to t = {end} s, writing {}", out.display());
+    }
+    let bar = progress_bar(args.quiet, end);
+    let tty = std::io::stderr().is_terminal();
+    let start = Instant::now();
+    let mut last_line = Instant::now();
+    let status = run_headless(&mut app, Some(end), |app| {
+        let clock = app.world().resource::<SimClock>();
+        let wall = start.elapsed().as_secs_f64();
+        let rate = clock.particle_steps as f64 / wall.max(1e-9);
+        let msg = format!(
+            "{:.4} / {end} s, {} steps ({} sub-steps), {:.2} M particle-steps/s",
+            clock.time,
+            clock.advection_steps,
+            clock.acoustic_steps,
+            rate / 1e6
+        );
+        if let Some(bar) = &bar {
+            if tty {
+                bar.set_position((clock.time / end * 1000.0) as u64);
+                bar.set_message(msg);
+            } else if last_line.elapsed().as_secs_f64() > 5.0 {
+                let eta = wall * (end - clock.time) / clock.time.max(1e-12);
+                eprintln!("t = {msg}, ETA {eta:.0} s");
+                last_line = Instant::now();
+            }
+        }
+    });
+    if let Some(bar) = bar {
+        bar.finish_and_clear();
+    }
+    let wall = start.elapsed().as_secs_f64();
+    let export_error = app.world().resource::<ExportLog>().error.clone();
+    let summary = match write_final_outputs::<D>(app.world_mut(), out, wall) {
+        Ok(s) => s,
+        Err(e) => {
+            eprintln!("error: cannot write results into {}: {e}", out.display());
+            return 1;
+        }
+    };
+    if let Some(e) = export_error {
+        eprintln!("error: {e}");
+        return 1;
+    }
+    match status {
+        SimStatus::Failed(msg) => {
+            eprintln!("error: {msg}");
+            1
+        }
+        _ => {
+            if !args.quiet {
+                eprintln!(
+                    "done: t = {:.4} s in {:.1} s wall ({} advection / {} acoustic steps, {:.2} M particle-steps/s, max |ρ−ρ0|/ρ0 = {:.4}); results in {}",
+                    summary.simulated_time_s,
+                    wall,
+                    summary.advection_steps,
+                    summary.acoustic_steps,
+                    summary.particle_steps_per_s / 1e6,
+                    summary.max_density_deviation,
+                    out.display()
+                );
+            }
+            0
+        }
+    }
+}

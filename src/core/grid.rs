@@ -1,0 +1,294 @@
+//! Uniform cell grid (cell size = kernel support) built by counting sort, and the neighbour
+//! lists it yields.
+//!
+//! Particles are reordered into cell order, so each row of neighbouring cells is one contiguous
+//! index range and pair loops walk memory forward. Lists are built once per advection step and hold
+//! the pair geometry (distance, unit vector, kernel slope), which the acoustic sub-steps reuse.
+
+use super::kernel::Kernel;
+use super::particles::Particles;
+use super::vector::Vect;
+use rayon::prelude::*;
+
+/// One neighbour j of particle i, with the geometry frozen at list-build time.
+#[derive(Clone, Copy, Debug)]
+pub struct Pair<const D: usize> {
+    pub j: u32,
+    /// |r_j − r_i|.
+    pub r: f32,
+    /// −dW/dr ≥ 0, so that ∇_i W_ij = dw · e.
+    pub dw: f32,
+    /// e = (r_j − r_i)/|r_j − r_i|.
+    pub e: Vect<D>,
+}
+
+/// Cell bookkeeping for particles sorted by cell.
+#[derive(Clone, Debug)]
+pub struct CellGrid<const D: usize> {
+    pub origin: Vect<D>,
+    pub cell_size: f32,
+    pub dims: [usize; D],
+    /// `cell_start[c]..cell_start[c+1]` are the particles of cell `c`.
+    pub cell_start: Vec<u32>,
+}
+
+impl<const D: usize> Default for CellGrid<D> {
+    fn default() -> Self {
+        Self { origin: Vect::ZERO, cell_size: 1.0, dims: [1; D], cell_start: vec![0, 0] }
+    }
+}
+
+impl<const D: usize> CellGrid<D> {
+    #[inline]
+    fn coords(&self, p: Vect<D>) -> [usize; D] {
+        let mut c = [0usize; D];
+        for k in 0..D {
+            let x = ((p[k] - self.origin[k]) / self.cell_size).floor();
+            c[k] = (x.max(0.0) as usize).min(self.dims[k] - 1);
+        }
+        c
+    }
+
+    #[inline]
+    fn linear(&self, c: &[usize; D]) -> usize {
+        let mut idx = 0;
+        for k in (0..D).rev() {
+            idx = idx * self.dims[k] + c[k];
+        }
+        idx
+    }
+
+    /// Bins `pos` by counting sort; returns the order (new index → old index).
+    pub fn build(pos: &[Vect<D>], cell_size: f32) -> (Self, Vec<u32>) {
+        let (mut lo, mut hi) = (Vect::splat(f32::MAX), Vect::splat(f32::MIN));
+        for &p in pos {
+            lo = lo.min_by_component(p);
+            hi = hi.max_by_component(p);
+        }
+        if pos.is_empty() {
+            lo = Vect::ZERO;
+            hi = Vect::ZERO;
+        }
+        let mut dims = [1usize; D];
+        for k in 0..D {
+            dims[k] = (((hi[k] - lo[k]) / cell_size).floor() as usize + 1).max(1);
+        }
+        let mut grid = Self { origin: lo, cell_size, dims, cell_start: Vec::new() };
+        let ncells: usize = dims.iter().product();
+        let cell_of: Vec<u32> = pos.par_iter().map(|&p| grid.linear(&grid.coords(p)) as u32).collect();
+        let mut count = vec![0u32; ncells + 1];
+        for &c in &cell_of {
+            count[c as usize + 1] += 1;
+        }
+        for c in 0..ncells {
+            count[c + 1] += count[c];
+        }
+        let mut next = count.clone();
+        let mut order = vec![0u32; pos.len()];
+        for (i, &c) in cell_of.iter().enumerate() {
+            let slot = &mut next[c as usize];
+            order[*slot as usize] = i as u32;
+            *slot += 1;
+        }
+        grid.cell_start = count;
+        (grid, order)
+    }
+
+    /// Calls `f(j)` for every particle in the cells around point `x` (candidates within one cell).
+    pub fn for_each_near(&self, x: Vect<D>, mut f: impl FnMut(usize)) {
+        if self.cell_start.len() < 2 {
+            return;
+        }
+        self.for_each_candidate_run(self.coords(x), |run| run.for_each(&mut f));
+    }
+
+    /// Calls `f(range)` for each contiguous run of candidate neighbours of a point in cell `c`:
+    /// one run per row of 3 cells along x, i.e. 1, 3 or 9 runs in 1D, 2D, 3D.
+    #[inline(always)]
+    fn for_each_candidate_run(&self, c: [usize; D], mut f: impl FnMut(std::ops::Range<usize>)) {
+        // Offsets in the axes above x: 3^(D-1) combinations.
+        let rows = 3usize.pow(D as u32 - 1);
+        'rows: for row in 0..rows {
+            let mut cc = c;
+            let mut code = row;
+            for k in 1..D {
+                let off = (code % 3) as isize - 1;
+                code /= 3;
+                let v = c[k] as isize + off;
+                if v < 0 || v >= self.dims[k] as isize {
+                    continue 'rows;
+                }
+                cc[k] = v as usize;
+            }
+            let x0 = c[0].saturating_sub(1);
+            let x1 = (c[0] + 1).min(self.dims[0] - 1);
+            cc[0] = x0;
+            let a = self.cell_start[self.linear(&cc)] as usize;
+            cc[0] = x1;
+            let b = self.cell_start[self.linear(&cc) + 1] as usize;
+            f(a..b);
+        }
+    }
+}
+
+/// Particles per list chunk (a power of two, so finding a particle's chunk is a shift).
+const CHUNK_BITS: usize = 9;
+const CHUNK: usize = 1 << CHUNK_BITS;
+
+/// The lists of `CHUNK` consecutive particles in compressed rows.
+#[derive(Clone, Debug, Default)]
+pub struct ListChunk<const D: usize> {
+    /// `start[k]..start[k+1]` index `pairs` for the chunk's k-th particle.
+    pub start: Vec<u32>,
+    pub pairs: Vec<Pair<D>>,
+}
+
+/// Neighbour lists, one compressed-row chunk per `CHUNK` particles: each chunk is filled by one
+/// task in a single scan and kept (and reused) where it was built, so building never copies.
+/// Only fluid particles get pairs (boundary particles do not evolve).
+#[derive(Clone, Debug, Default)]
+pub struct NeighbourList<const D: usize> {
+    pub chunks: Vec<ListChunk<D>>,
+}
+
+impl<const D: usize> NeighbourList<D> {
+    #[inline(always)]
+    pub fn of(&self, i: usize) -> &[Pair<D>] {
+        let c = &self.chunks[i >> CHUNK_BITS];
+        let k = i & (CHUNK - 1);
+        &c.pairs[c.start[k] as usize..c.start[k + 1] as usize]
+    }
+
+    /// Total number of stored pairs.
+    pub fn pair_count(&self) -> usize {
+        self.chunks.iter().map(|c| c.pairs.len()).sum()
+    }
+}
+
+/// Sorts `particles` into cell order; returns the grid.
+pub fn sort_by_cell<const D: usize>(particles: &mut Particles<D>, cell_size: f32) -> CellGrid<D> {
+    let (grid, order) = CellGrid::build(&particles.pos, cell_size);
+    particles.permute(&order);
+    grid
+}
+
+/// Builds neighbour lists for the fluid particles of `particles` (which must be in `grid`'s order).
+pub fn build_neighbours<const D: usize>(
+    particles: &Particles<D>,
+    grid: &CellGrid<D>,
+    kernel: &Kernel,
+    list: &mut NeighbourList<D>,
+) {
+    let n = particles.len();
+    let support2 = kernel.support() * kernel.support();
+    let pos = &particles.pos;
+    // Candidate scan shared by the counting and the filling pass (generic, so it inlines).
+    #[inline(always)]
+    fn scan<const D: usize>(
+        pos: &[Vect<D>],
+        grid: &CellGrid<D>,
+        support2: f32,
+        i: usize,
+        mut f: impl FnMut(usize, Vect<D>, f32),
+    ) {
+        let pi = pos[i];
+        grid.for_each_candidate_run(grid.coords(pi), |run| {
+            for j in run {
+                if j == i {
+                    continue;
+                }
+                let d = pos[j] - pi;
+                let r2 = d.norm_squared();
+                // r2 > 0 drops exact duplicates, whose direction is undefined.
+                if r2 < support2 && r2 > 0.0 {
+                    f(j, d, r2);
+                }
+            }
+        });
+    }
+    list.chunks.resize_with(n.div_ceil(CHUNK), ListChunk::default);
+    list.chunks.par_iter_mut().enumerate().for_each(|(c, chunk)| {
+        chunk.start.clear();
+        chunk.pairs.clear();
+        chunk.start.push(0);
+        for i in c * CHUNK..((c + 1) * CHUNK).min(n) {
+            if particles.kind[i].is_fluid() {
+                scan(pos, grid, support2, i, |j, d, r2| {
+                    let r = r2.sqrt();
+                    chunk.pairs.push(Pair { j: j as u32, r, dw: -kernel.derivative(r), e: d / r });
+                });
+            }
+            chunk.start.push(chunk.pairs.len() as u32);
+        }
+    });
+}
+
+#[cfg(test)]
+mod tests {
+    //! Contract: the grid finds exactly the pairs a brute-force O(N²) search finds, in 1D, 2D and
+    //! 3D, including particles placed exactly on cell borders.
+    use super::*;
+    use crate::core::kernel::KernelKind;
+    use crate::core::particles::Kind;
+    use std::collections::BTreeSet;
+
+    fn lcg(seed: &mut u64) -> f32 {
+        *seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        ((*seed >> 33) as f32) / (1u64 << 31) as f32
+    }
+
+    fn check<const D: usize>() {
+        let h = 0.05;
+        let kernel = Kernel::new(KernelKind::CubicSpline, D, h);
+        let support = kernel.support();
+        let mut seed = 42u64 + D as u64;
+        let mut p = Particles::<D>::default();
+        for n in 0..600 {
+            let mut x = Vect::<D>::ZERO;
+            for k in 0..D {
+                x[k] = lcg(&mut seed);
+                // Every third particle snaps to a cell border of the grid's lattice.
+                if n % 3 == 0 {
+                    x[k] = (x[k] / support).round() * support;
+                }
+            }
+            let kind = if n % 5 == 0 { Kind::Boundary(0) } else { Kind::Fluid };
+            p.push(kind, x, Vect::ZERO, 1.0, 0.0, 1.0, 0.0, 1.0);
+        }
+        let grid = sort_by_cell(&mut p, support);
+        let mut list = NeighbourList::default();
+        build_neighbours(&p, &grid, &kernel, &mut list);
+        let mut found = BTreeSet::new();
+        for i in 0..p.len() {
+            for pair in list.of(i) {
+                found.insert((p.id[i], p.id[pair.j as usize]));
+                let d = p.pos[pair.j as usize] - p.pos[i];
+                assert!((pair.r - d.norm()).abs() < 1e-6);
+            }
+        }
+        let mut brute = BTreeSet::new();
+        for i in 0..p.len() {
+            if !p.kind[i].is_fluid() {
+                continue;
+            }
+            for j in 0..p.len() {
+                let r2 = (p.pos[j] - p.pos[i]).norm_squared();
+                if i != j && r2 < support * support && r2 > 0.0 {
+                    brute.insert((p.id[i], p.id[j]));
+                }
+            }
+        }
+        assert!(!brute.is_empty());
+        assert_eq!(found, brute, "{D}D grid search differs from brute force");
+        // Sorted order: cell index never decreases along the arrays.
+        let cells: Vec<usize> = p.pos.iter().map(|&x| grid.linear(&grid.coords(x))).collect();
+        assert!(cells.windows(2).all(|w| w[0] <= w[1]));
+    }
+
+    #[test]
+    fn grid_matches_brute_force_in_1d_2d_3d() {
+        check::<1>();
+        check::<2>();
+        check::<3>();
+    }
+}

@@ -1,0 +1,157 @@
+//! Smoothing kernels W(r, h) with support radius 2h: the cubic spline of the seed paper (eq. 6)
+//! and Wendland C2, with their radial derivatives dW/dr.
+
+use serde::{Deserialize, Serialize};
+use std::f32::consts::PI;
+
+/// Which kernel a scene uses.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+pub enum KernelKind {
+    /// M4 cubic B-spline, the seed paper's eq. 6.
+    #[default]
+    CubicSpline,
+    /// Wendland C2 (1D: the C2 member of the 1D family), no pairing instability at large h/dx.
+    WendlandC2,
+}
+
+/// A kernel at a fixed smoothing length, with its normalisation folded in.
+#[derive(Clone, Copy, Debug)]
+pub struct Kernel {
+    pub kind: KernelKind,
+    pub h: f32,
+    inv_h: f32,
+    /// Normalisation α_d, already divided by h^d.
+    alpha: f32,
+    /// The 1D Wendland C2 is a different polynomial from the 2D/3D one.
+    one_d: bool,
+}
+
+impl Kernel {
+    /// Builds the kernel for dimension `dim` (1, 2 or 3) and smoothing length `h`.
+    pub fn new(kind: KernelKind, dim: usize, h: f32) -> Self {
+        let hd = h.powi(dim as i32);
+        let alpha = match (kind, dim) {
+            (KernelKind::CubicSpline, 1) => 1.0 / h,
+            (KernelKind::CubicSpline, 2) => 15.0 / (7.0 * PI * hd),
+            (KernelKind::CubicSpline, 3) => 3.0 / (2.0 * PI * hd),
+            (KernelKind::WendlandC2, 1) => 5.0 / (8.0 * h),
+            (KernelKind::WendlandC2, 2) => 7.0 / (4.0 * PI * hd),
+            (KernelKind::WendlandC2, 3) => 21.0 / (16.0 * PI * hd),
+            _ => panic!("kernel dimension must be 1, 2 or 3, got {dim}"),
+        };
+        Self { kind, h, inv_h: 1.0 / h, alpha, one_d: dim == 1 }
+    }
+
+    /// Support radius (the kernel is zero beyond it).
+    #[inline]
+    pub fn support(&self) -> f32 {
+        2.0 * self.h
+    }
+
+    /// W(r).
+    #[inline]
+    pub fn value(&self, r: f32) -> f32 {
+        let q = r * self.inv_h;
+        match self.kind {
+            KernelKind::CubicSpline => {
+                let w = if q < 1.0 {
+                    2.0 / 3.0 - q * q + 0.5 * q * q * q
+                } else if q < 2.0 {
+                    let t = 2.0 - q;
+                    t * t * t / 6.0
+                } else {
+                    0.0
+                };
+                self.alpha * w
+            }
+            KernelKind::WendlandC2 => {
+                if q >= 2.0 {
+                    return 0.0;
+                }
+                let t = 1.0 - 0.5 * q;
+                if self.one_d {
+                    // 1D: (1 - q/2)^3 (1.5 q + 1)
+                    self.alpha * t * t * t * (1.5 * q + 1.0)
+                } else {
+                    // 2D/3D: (1 - q/2)^4 (2 q + 1)
+                    self.alpha * t * t * t * t * (2.0 * q + 1.0)
+                }
+            }
+        }
+    }
+
+    /// dW/dr (never positive).
+    #[inline]
+    pub fn derivative(&self, r: f32) -> f32 {
+        let q = r * self.inv_h;
+        match self.kind {
+            KernelKind::CubicSpline => {
+                let dw = if q < 1.0 {
+                    -2.0 * q + 1.5 * q * q
+                } else if q < 2.0 {
+                    let t = 2.0 - q;
+                    -0.5 * t * t
+                } else {
+                    0.0
+                };
+                self.alpha * dw * self.inv_h
+            }
+            KernelKind::WendlandC2 => {
+                if q >= 2.0 {
+                    return 0.0;
+                }
+                let t = 1.0 - 0.5 * q;
+                if self.one_d {
+                    // d/dq [(1-q/2)^3 (1.5q+1)] = -1.5 (1-q/2)^2 (1.5q+1) + 1.5 (1-q/2)^3 = -3.75 q (1-q/2)^2
+                    self.alpha * (-3.75 * q * t * t) * self.inv_h
+                } else {
+                    // d/dq [(1-q/2)^4 (2q+1)] = -5 q (1-q/2)^3
+                    self.alpha * (-5.0 * q * t * t * t) * self.inv_h
+                }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Numerical radial integral of W over all space in `dim` dimensions.
+    fn integral(k: &Kernel, dim: usize) -> f64 {
+        let n = 20_000;
+        let dr = k.support() as f64 / n as f64;
+        (0..n)
+            .map(|i| {
+                let r = (i as f64 + 0.5) * dr;
+                let shell = match dim {
+                    1 => 2.0,
+                    2 => 2.0 * std::f64::consts::PI * r,
+                    _ => 4.0 * std::f64::consts::PI * r * r,
+                };
+                k.value(r as f32) as f64 * shell * dr
+            })
+            .sum()
+    }
+
+    #[test]
+    fn kernels_integrate_to_one_and_derivative_matches_finite_difference() {
+        for kind in [KernelKind::CubicSpline, KernelKind::WendlandC2] {
+            for dim in 1..=3 {
+                let k = Kernel::new(kind, dim, 0.013);
+                let m = integral(&k, dim);
+                assert!((m - 1.0).abs() < 1e-4, "{kind:?} {dim}D integrates to {m}");
+                for i in 1..40 {
+                    let r = k.support() * i as f32 / 40.0;
+                    let eps = 1e-6;
+                    let fd = (k.value(r + eps) as f64 - k.value(r - eps) as f64) / (2.0 * eps as f64);
+                    let dw = k.derivative(r) as f64;
+                    assert!(dw <= 0.0);
+                    let scale = k.derivative(0.5 * k.h).abs() as f64;
+                    assert!((fd - dw).abs() < 2e-3 * scale, "{kind:?} {dim}D r={r}: fd {fd} vs {dw}");
+                }
+                assert_eq!(k.value(k.support() * 1.0001), 0.0);
+            }
+        }
+    }
+}

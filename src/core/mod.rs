@@ -1,0 +1,15 @@
+//! The numerical core: kernels, neighbour search, equations of state, the Riemann solver and the
+//! integrator, as plain functions over contiguous arrays. Nothing here knows about bevy.
+
+pub mod correction;
+pub mod eos;
+pub mod grid;
+pub mod integrate;
+pub mod kernel;
+pub mod particles;
+pub mod rates;
+pub mod riemann;
+pub mod scheme;
+pub mod summation;
+pub mod vector;
+pub mod viscosity;

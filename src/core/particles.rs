@@ -1,0 +1,108 @@
+//! Particle state as contiguous arrays (structure of arrays), kept in cell order by the grid.
+
+use super::vector::{Mat, Vect};
+
+/// What a particle is: fluid, or a boundary (dummy) particle owned by a solid.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Kind {
+    Fluid,
+    /// Boundary particle of solid number `.0` (index into the solid table).
+    Boundary(u16),
+}
+
+impl Kind {
+    #[inline]
+    pub fn is_fluid(self) -> bool {
+        matches!(self, Kind::Fluid)
+    }
+}
+
+/// All particles of a simulation.
+///
+/// Boundary particles store their solid's velocity in `vel`; their `rho`, `p` are reference values
+/// only (the fluid–wall pair uses a mirrored state instead).
+#[derive(Clone, Debug, Default)]
+pub struct Particles<const D: usize> {
+    pub pos: Vec<Vect<D>>,
+    pub vel: Vec<Vect<D>>,
+    pub rho: Vec<f32>,
+    pub p: Vec<f32>,
+    /// Sound speed, refreshed with the pressure.
+    pub c: Vec<f32>,
+    /// Specific internal energy (gases; zero for liquids).
+    pub e: Vec<f32>,
+    pub mass: Vec<f32>,
+    pub kind: Vec<Kind>,
+    /// Stable identity, unchanged by sorting (the ECS maps it to an entity).
+    pub id: Vec<u32>,
+    /// Rates from the last pair evaluation: dρ/dt, dv/dt from pressure, de/dt.
+    pub drho: Vec<f32>,
+    pub acc: Vec<Vect<D>>,
+    pub de: Vec<f32>,
+    /// Accelerations held fixed over an advection step (viscosity).
+    pub acc_prior: Vec<Vect<D>>,
+    /// Kernel gradient correction matrices B_i (identity when correction is off).
+    pub correction: Vec<Mat<D>>,
+}
+
+impl<const D: usize> Particles<D> {
+    pub fn len(&self) -> usize {
+        self.pos.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.pos.is_empty()
+    }
+
+    /// Appends one particle; rates start at zero, correction at identity.
+    #[allow(clippy::too_many_arguments)]
+    pub fn push(&mut self, kind: Kind, pos: Vect<D>, vel: Vect<D>, rho: f32, p: f32, c: f32, e: f32, mass: f32) {
+        self.id.push(self.pos.len() as u32);
+        self.pos.push(pos);
+        self.vel.push(vel);
+        self.rho.push(rho);
+        self.p.push(p);
+        self.c.push(c);
+        self.e.push(e);
+        self.mass.push(mass);
+        self.kind.push(kind);
+        self.drho.push(0.0);
+        self.acc.push(Vect::ZERO);
+        self.de.push(0.0);
+        self.acc_prior.push(Vect::ZERO);
+        self.correction.push(Mat::IDENTITY);
+    }
+
+    /// Reorders every array so that new index `k` holds old particle `order[k]`.
+    pub fn permute(&mut self, order: &[u32]) {
+        fn gather<T: Copy + Send + Sync>(v: &mut Vec<T>, order: &[u32]) {
+            use rayon::prelude::*;
+            let src = std::mem::take(v);
+            *v = order.par_iter().map(|&k| src[k as usize]).collect();
+        }
+        gather(&mut self.pos, order);
+        gather(&mut self.vel, order);
+        gather(&mut self.rho, order);
+        gather(&mut self.p, order);
+        gather(&mut self.c, order);
+        gather(&mut self.e, order);
+        gather(&mut self.mass, order);
+        gather(&mut self.kind, order);
+        gather(&mut self.id, order);
+        gather(&mut self.drho, order);
+        gather(&mut self.acc, order);
+        gather(&mut self.de, order);
+        gather(&mut self.acc_prior, order);
+        gather(&mut self.correction, order);
+    }
+
+    /// Volume m/ρ of particle `i`.
+    #[inline]
+    pub fn volume(&self, i: usize) -> f32 {
+        self.mass[i] / self.rho[i]
+    }
+
+    pub fn fluid_count(&self) -> usize {
+        self.kind.iter().filter(|k| k.is_fluid()).count()
+    }
+}

@@ -1,0 +1,163 @@
+//! The linearised (acoustic) Riemann solver between two particles, with the low-dissipation limiter.
+//!
+//! States are projected on e = (r_j − r_i)/|r_j − r_i|: left U_L = v_i·e, right U_R = v_j·e.
+//!   u* = ½(U_L + U_R) + (p_L − p_R)/(2Z)
+//!   p* = ½(p_L + p_R) + ½ Z̃ (U_L − U_R)
+//! Z is the acoustic impedance; Z̃ the dissipation impedance, equal to Z (full) or, with the
+//! limiter, ρ̄·min(η·max(U_L − U_R, 0), c̄), which vanishes for separating pairs.
+
+use serde::{Deserialize, Serialize};
+
+/// How the acoustic impedance Z of a pair is averaged.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+pub enum Impedance {
+    /// Z = ρ̄ c̄ with arithmetic means (Zhang, Hu & Adams 2017).
+    #[default]
+    MeanDensitySoundSpeed,
+    /// Roe-averaged impedance (the seed's C_RL, eq. 15): ρ = √(ρ_L ρ_R),
+    /// c = (√ρ_L c_L + √ρ_R c_R)/(√ρ_L + √ρ_R), Z = ρ c.
+    Roe,
+}
+
+/// How much numerical dissipation the interface pressure carries.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub enum Dissipation {
+    /// Z̃ = Z: the full acoustic Riemann dissipation (seed eq. 14); robust for shocks.
+    Full,
+    /// Z̃ = ρ̄·min(η·max(U_L − U_R, 0), c̄): dissipation only under compression (Zhang et al. 2017).
+    LowDissipation { eta: f32 },
+}
+
+impl Default for Dissipation {
+    fn default() -> Self {
+        Dissipation::LowDissipation { eta: 3.0 }
+    }
+}
+
+/// How the pressure of a wall's mirrored state is extrapolated from fluid particle i.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+pub enum WallPressure {
+    /// p_w = p_i + ρ_i·max(0, (g − a_w)·(r_w − r_i)) (Zhang et al. 2017, SPHinXsys): a wall
+    /// particle never has less pressure than the fluid it faces, so walls never pull. Beside a
+    /// vertical wall the particles above i are given p_i, which pushes still water down along it.
+    #[default]
+    Clamped,
+    /// p_w = max(0, p_i + ρ_i·(g − a_w)·(r_w − r_i)): the hydrostatic extrapolation in every
+    /// direction, floored at zero; exact for water at rest beside vertical walls.
+    Extrapolated,
+}
+
+/// Options of the pair solver.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields, default)]
+pub struct RiemannOptions {
+    pub impedance: Impedance,
+    pub dissipation: Dissipation,
+    pub wall_pressure: WallPressure,
+}
+
+/// One side of a pair problem, already projected on e.
+#[derive(Clone, Copy, Debug)]
+pub struct SideState {
+    pub rho: f32,
+    pub p: f32,
+    pub c: f32,
+    /// Normal velocity v·e.
+    pub u: f32,
+}
+
+/// Interface velocity u* and pressure p*.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Interface {
+    pub u_star: f32,
+    pub p_star: f32,
+}
+
+impl RiemannOptions {
+    #[inline(always)]
+    pub fn impedance(&self, l: &SideState, r: &SideState) -> f32 {
+        match self.impedance {
+            Impedance::MeanDensitySoundSpeed => 0.25 * (l.rho + r.rho) * (l.c + r.c),
+            Impedance::Roe => {
+                let (sl, sr) = (l.rho.sqrt(), r.rho.sqrt());
+                sl * sr * (sl * l.c + sr * r.c) / (sl + sr)
+            }
+        }
+    }
+
+    /// Solves the pair problem.
+    #[inline(always)]
+    pub fn solve(&self, l: &SideState, r: &SideState) -> Interface {
+        let z = self.impedance(l, r);
+        let du = l.u - r.u;
+        let z_diss = match self.dissipation {
+            Dissipation::Full => z,
+            Dissipation::LowDissipation { eta } => {
+                let rho_bar = 0.5 * (l.rho + r.rho);
+                let c_bar = 0.5 * (l.c + r.c);
+                rho_bar * (eta * du.max(0.0)).min(c_bar)
+            }
+        };
+        Interface {
+            u_star: 0.5 * (l.u + r.u) + (l.p - r.p) / (2.0 * z),
+            p_star: 0.5 * (l.p + r.p) + 0.5 * z_diss * du,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    //! Pins the signs of the solver: consistency, the limiter's one-sidedness and i↔j symmetry.
+    use super::*;
+
+    fn side(rho: f32, p: f32, u: f32) -> SideState {
+        SideState { rho, p, c: 30.0, u }
+    }
+
+    fn all_options() -> Vec<RiemannOptions> {
+        let mut v = Vec::new();
+        for impedance in [Impedance::MeanDensitySoundSpeed, Impedance::Roe] {
+            for dissipation in [Dissipation::Full, Dissipation::LowDissipation { eta: 3.0 }] {
+                v.push(RiemannOptions { impedance, dissipation, wall_pressure: WallPressure::Clamped });
+            }
+        }
+        v
+    }
+
+    #[test]
+    fn equal_states_give_the_state_itself() {
+        for o in all_options() {
+            let s = side(1000.0, 2500.0, 0.7);
+            let i = o.solve(&s, &s);
+            assert_eq!(i.p_star, 2500.0);
+            assert!((i.u_star - 0.7).abs() < 1e-6);
+        }
+    }
+
+    #[test]
+    fn separating_pair_gets_no_limiter_dissipation() {
+        let o = RiemannOptions { dissipation: Dissipation::LowDissipation { eta: 3.0 }, ..Default::default() };
+        // U_L < U_R: i moves away from j.
+        let i = o.solve(&side(1000.0, 100.0, -0.5), &side(1000.0, 300.0, 0.5));
+        assert_eq!(i.p_star, 200.0);
+        // Compressing pair (U_L > U_R): p* rises above the mean.
+        let c = o.solve(&side(1000.0, 100.0, 0.5), &side(1000.0, 300.0, -0.5));
+        assert!(c.p_star > 200.0);
+        // Full dissipation lowers p* for a separating pair, as the acoustic solution does.
+        let full = RiemannOptions { dissipation: Dissipation::Full, ..o };
+        assert!(full.solve(&side(1000.0, 100.0, -0.5), &side(1000.0, 300.0, 0.5)).p_star < 200.0);
+    }
+
+    #[test]
+    fn swapping_sides_keeps_p_star_and_mirrors_u_star() {
+        for o in all_options() {
+            let (a, b) = (side(1010.0, 300.0, 0.4), side(990.0, -100.0, -0.2));
+            let ij = o.solve(&a, &b);
+            // Seen from j, e flips sign, so both normal velocities flip.
+            let (a2, b2) = (SideState { u: -b.u, ..b }, SideState { u: -a.u, ..a });
+            let ji = o.solve(&a2, &b2);
+            assert!((ij.p_star - ji.p_star).abs() < 1e-3);
+            assert!((ij.u_star + ji.u_star).abs() < 1e-6);
+        }
+    }
+}

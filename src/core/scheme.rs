@@ -1,0 +1,49 @@
+//! The constants of one simulation's scheme, shared by every stage of the numerical core.
+
+use super::eos::Eos;
+use super::kernel::Kernel;
+use super::riemann::RiemannOptions;
+use super::vector::Vect;
+
+/// Motion of a solid body, as the fluid–wall Riemann state needs it.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct SolidMotion<const D: usize> {
+    pub velocity: Vect<D>,
+    pub acceleration: Vect<D>,
+}
+
+/// Courant-type numbers of the dual-criteria time stepping.
+#[derive(Clone, Copy, Debug)]
+pub struct Cfl {
+    /// Δt_adv = advection · h / max(U_ref, max|v|).
+    pub advection: f32,
+    /// Δt_ac = acoustic · h / max(c + |v|).
+    pub acoustic: f32,
+    /// Δt_visc = viscous · h² / ν.
+    pub viscous: f32,
+}
+
+/// Everything a stage needs besides the particle arrays.
+#[derive(Clone, Debug)]
+pub struct Scheme<const D: usize> {
+    pub kernel: Kernel,
+    pub eos: Eos,
+    pub riemann: RiemannOptions,
+    /// Gravity when the scene names it, zero otherwise (it also enters the wall pressure).
+    pub gravity: Vect<D>,
+    /// Dynamic viscosity μ (only read by the viscosity stage).
+    pub viscosity: f32,
+    pub cfl: Cfl,
+    /// Reference speed U_ref of the advection criterion.
+    pub reference_velocity: f32,
+    /// Per-solid motion, indexed by the owner of a boundary particle.
+    pub solids: Vec<SolidMotion<D>>,
+    /// Kernel sum of a full lattice, dx^D Σ W (for density summation).
+    pub lattice_sigma: f32,
+}
+
+impl<const D: usize> Scheme<D> {
+    pub fn h(&self) -> f32 {
+        self.kernel.h
+    }
+}

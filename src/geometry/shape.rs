@@ -1,0 +1,146 @@
+//! A solid's shape in simulation dimensions, with its signed distance (negative inside).
+
+use crate::core::vector::Vect;
+
+/// Shape of a solid body, in the simulation's dimension.
+#[derive(Clone, Debug, PartialEq)]
+pub enum SolidShape<const D: usize> {
+    /// Axis-aligned box.
+    Box { min: Vect<D>, max: Vect<D> },
+    /// Circle in 2D, sphere in 3D, segment in 1D.
+    Ball { center: Vect<D>, radius: f32 },
+    /// Simple polygon (2D only), vertices in order.
+    Polygon { vertices: Vec<[f32; 2]> },
+}
+
+impl<const D: usize> SolidShape<D> {
+    /// Signed distance from `p` to the surface: negative inside, positive outside.
+    pub fn signed_distance(&self, p: Vect<D>) -> f32 {
+        match self {
+            SolidShape::Box { min, max } => {
+                let mut outside = 0.0f32;
+                let mut inside = f32::MIN;
+                for k in 0..D {
+                    let c = 0.5 * (min[k] + max[k]);
+                    let half = 0.5 * (max[k] - min[k]);
+                    let q = (p[k] - c).abs() - half;
+                    outside += q.max(0.0).powi(2);
+                    inside = inside.max(q);
+                }
+                outside.sqrt() + inside.min(0.0)
+            }
+            SolidShape::Ball { center, radius } => (p - *center).norm() - radius,
+            SolidShape::Polygon { vertices } => polygon_distance(vertices, [p[0], p[1]]),
+        }
+    }
+
+    /// Axis-aligned bounds.
+    pub fn bounds(&self) -> (Vect<D>, Vect<D>) {
+        match self {
+            SolidShape::Box { min, max } => (*min, *max),
+            SolidShape::Ball { center, radius } => (*center - Vect::splat(*radius), *center + Vect::splat(*radius)),
+            SolidShape::Polygon { vertices } => {
+                let (mut lo, mut hi) = (Vect::splat(f32::MAX), Vect::splat(f32::MIN));
+                for v in vertices {
+                    for k in 0..2.min(D) {
+                        lo[k] = lo[k].min(v[k]);
+                        hi[k] = hi[k].max(v[k]);
+                    }
+                }
+                (lo, hi)
+            }
+        }
+    }
+
+    /// The same shape moved by `offset`.
+    pub fn translated(&self, offset: Vect<D>) -> Self {
+        match self {
+            SolidShape::Box { min, max } => SolidShape::Box { min: *min + offset, max: *max + offset },
+            SolidShape::Ball { center, radius } => SolidShape::Ball { center: *center + offset, radius: *radius },
+            SolidShape::Polygon { vertices } => SolidShape::Polygon {
+                vertices: vertices.iter().map(|v| [v[0] + offset[0], v[1] + offset[1]]).collect(),
+            },
+        }
+    }
+
+    /// Lattice points of spacing `dx` inside the shape and within `thickness` of its surface:
+    /// enough layers of dummy particles to fill a fluid particle's kernel support.
+    pub fn boundary_lattice(&self, dx: f32, thickness: f32) -> Vec<Vect<D>> {
+        let (lo, hi) = self.bounds();
+        let mut counts = [0usize; D];
+        for k in 0..D {
+            counts[k] = ((hi[k] - lo[k]) / dx).round().max(1.0) as usize;
+        }
+        // Centre the lattice in the bounds, so a box a whole number of spacings wide is filled exactly.
+        let mut start = lo;
+        for k in 0..D {
+            start[k] = 0.5 * (lo[k] + hi[k]) - 0.5 * (counts[k] as f32 - 1.0) * dx;
+        }
+        let mut out = Vec::new();
+        for_each_lattice_point(start, counts, dx, |p| {
+            let d = self.signed_distance(p);
+            if d < 0.0 && d >= -thickness {
+                out.push(p);
+            }
+        });
+        out
+    }
+}
+
+/// Calls `f` on every point `start + k·dx` for k in the box `counts`.
+pub fn for_each_lattice_point<const D: usize>(start: Vect<D>, counts: [usize; D], dx: f32, mut f: impl FnMut(Vect<D>)) {
+    let total: usize = counts.iter().product();
+    for code in 0..total {
+        let mut c = code;
+        let mut p = start;
+        for k in 0..D {
+            p[k] += (c % counts[k]) as f32 * dx;
+            c /= counts[k];
+        }
+        f(p);
+    }
+}
+
+fn polygon_distance(v: &[[f32; 2]], p: [f32; 2]) -> f32 {
+    let mut dmin = f32::MAX;
+    let mut inside = false;
+    let n = v.len();
+    for a in 0..n {
+        let b = (a + 1) % n;
+        let (ax, ay, bx, by) = (v[a][0], v[a][1], v[b][0], v[b][1]);
+        let (ex, ey) = (bx - ax, by - ay);
+        let t = (((p[0] - ax) * ex + (p[1] - ay) * ey) / (ex * ex + ey * ey).max(1e-30)).clamp(0.0, 1.0);
+        let (dx, dy) = (p[0] - (ax + t * ex), p[1] - (ay + t * ey));
+        dmin = dmin.min((dx * dx + dy * dy).sqrt());
+        // Even–odd rule for the sign.
+        if (ay > p[1]) != (by > p[1]) && p[0] < ax + (p[1] - ay) / (by - ay) * ex {
+            inside = !inside;
+        }
+    }
+    if inside { -dmin } else { dmin }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn signed_distances_have_the_right_sign_and_size() {
+        let b = SolidShape::<2>::Box { min: Vect([0.0, 0.0]), max: Vect([1.0, 2.0]) };
+        assert!((b.signed_distance(Vect([0.5, 1.0])) + 0.5).abs() < 1e-6);
+        assert!((b.signed_distance(Vect([2.0, 1.0])) - 1.0).abs() < 1e-6);
+        let tri = SolidShape::<2>::Polygon { vertices: vec![[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]] };
+        assert!(tri.signed_distance(Vect([0.2, 0.2])) < 0.0);
+        assert!((tri.signed_distance(Vect([-0.5, 0.2])) - 0.5).abs() < 1e-6);
+        let s = SolidShape::<3>::Ball { center: Vect([0.0; 3]), radius: 1.0 };
+        assert!((s.signed_distance(Vect([0.0, 0.0, 3.0])) - 2.0).abs() < 1e-6);
+    }
+
+    #[test]
+    fn a_box_a_whole_number_of_spacings_wide_is_filled_on_its_lattice() {
+        let b = SolidShape::<2>::Box { min: Vect([0.0, 0.0]), max: Vect([0.1, 0.04]) };
+        let pts = b.boundary_lattice(0.01, 1.0);
+        assert_eq!(pts.len(), 10 * 4);
+        assert!(pts.iter().all(|p| (p[0] / 0.01 - 0.5).fract().abs() < 1e-3 || (p[0] / 0.01 - 0.5).fract() > 0.999));
+    }
+}

@@ -1,0 +1,14 @@
+//! Sluice: weakly-compressible SPH with a Riemann solver, in a bevy ECS schedule.
+//!
+//! - [`core`]: the numerical scheme over plain arrays (no ECS).
+//! - [`geometry`]: solid shapes.
+//! - [`scene`]: the RON scene format.
+//! - [`sim`]: the bevy ECS layer (`SphPlugin`, effects, entities, probes).
+
+pub mod core;
+pub mod geometry;
+pub mod scene;
+pub mod sim;
+pub mod output;
+pub mod cli;
+pub mod reference;

@@ -1,0 +1,28 @@
+//! The `sluice` binary.
+
+use clap::Parser;
+use sluice::cli::{Cli, Command, DEFAULT_SCENE, bench, run};
+
+fn main() {
+    let cli = Cli::parse();
+    let code = match cli.command {
+        Some(Command::Run(args)) => run::run(&args),
+        Some(Command::Bench(args)) => bench::bench(&args),
+        None => {
+            // No arguments: the default scene, headless until the window front end lands.
+            let args = run::RunArgs {
+                scene: DEFAULT_SCENE.into(),
+                headless: false,
+                until: None,
+                out: None,
+                overrides: vec![],
+                format: None,
+                threads: None,
+                force: true,
+                quiet: false,
+            };
+            run::run(&args)
+        }
+    };
+    std::process::exit(code);
+}

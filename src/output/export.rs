@@ -1,0 +1,159 @@
+//! `ExportPlugin`: writes frames at the scene's output interval during a run, and the probe CSVs
+//! and `summary.json` at its end.
+
+use super::files::write_atomic;
+use super::frames;
+use crate::scene::FrameFormat;
+use crate::sim::plugin::{ActiveScene, SphSystems};
+use crate::sim::probes::{Probe, ProbeSeries};
+use crate::sim::state::*;
+use bevy::prelude::*;
+use serde::Serialize;
+use std::path::PathBuf;
+use std::time::Instant;
+
+/// Where and how a run writes.
+#[derive(Resource, Clone, Debug)]
+pub struct ExportSettings {
+    pub dir: PathBuf,
+    pub format: FrameFormat,
+}
+
+/// Frames written so far.
+#[derive(Resource, Default, Clone, Debug)]
+pub struct ExportLog {
+    pub next_frame: f64,
+    pub frames: Vec<(f64, String)>,
+    pub error: Option<String>,
+}
+
+/// Writes particle frames for a run (front-end plugin; headless runs add it, tests need not).
+pub struct ExportPlugin<const D: usize> {
+    pub dir: PathBuf,
+    pub format: FrameFormat,
+}
+
+impl<const D: usize> Plugin for ExportPlugin<D> {
+    fn build(&self, app: &mut App) {
+        app.insert_resource(ExportSettings { dir: self.dir.clone(), format: self.format })
+            .init_resource::<ExportLog>()
+            .add_systems(PostStartup, write_frame::<D>)
+            .add_systems(FixedUpdate, write_frame::<D>.after(SphSystems::Writeback));
+    }
+}
+
+fn write_frame<const D: usize>(
+    st: Res<SphState<D>>,
+    clock: Res<SimClock>,
+    scene: Res<ActiveScene>,
+    settings: Res<ExportSettings>,
+    mut log: ResMut<ExportLog>,
+    mut timers: ResMut<StageTimers>,
+) {
+    let interval = scene.0.output.interval;
+    if interval <= 0.0 || (clock.time + 1e-12 < log.next_frame && !clock.finished()) || log.error.is_some() {
+        return;
+    }
+    if clock.finished() && log.frames.last().is_some_and(|f| f.0 >= clock.time) {
+        return;
+    }
+    let t0 = Instant::now();
+    let gas = st.scheme.eos.is_gas();
+    let k = log.frames.len();
+    let (name, bytes) = match settings.format {
+        FrameFormat::Vtu => (format!("frame_{k:05}.vtu"), frames::vtu(&st.particles, gas)),
+        FrameFormat::Csv => (format!("frame_{k:05}.csv"), frames::csv(&st.particles, gas).into_bytes()),
+    };
+    let result = write_atomic(&settings.dir.join(&name), &bytes).and_then(|_| {
+        log.frames.push((clock.time, name));
+        if settings.format == FrameFormat::Vtu {
+            write_atomic(&settings.dir.join("particles.pvd"), frames::pvd(&log.frames).as_bytes())
+        } else {
+            Ok(())
+        }
+    });
+    if let Err(e) = result {
+        log.error = Some(format!("cannot write frame into {}: {e}", settings.dir.display()));
+    }
+    log.next_frame = (clock.time / interval).floor() * interval + interval;
+    timers.add(Stage::Diagnostics, t0);
+}
+
+/// The run's `summary.json`.
+#[derive(Serialize, Clone, Debug)]
+pub struct Summary {
+    pub scene: String,
+    pub status: String,
+    pub dimension: usize,
+    pub particles: usize,
+    pub fluid_particles: usize,
+    pub simulated_time_s: f64,
+    pub advection_steps: u64,
+    pub acoustic_steps: u64,
+    pub wall_time_s: f64,
+    pub particle_steps_per_s: f64,
+    pub wall_s_per_sim_s: f64,
+    pub max_density_deviation: f64,
+    pub energy_drift: Option<f64>,
+    pub stage_share: std::collections::BTreeMap<String, f64>,
+    pub frames: usize,
+}
+
+/// Builds the summary of the app's current state.
+pub fn summary<const D: usize>(world: &World, wall_time_s: f64) -> Summary {
+    let st = world.resource::<SphState<D>>();
+    let clock = world.resource::<SimClock>();
+    let status = world.resource::<SimStatus>();
+    let scene = &world.resource::<ActiveScene>().0;
+    let p = &st.particles;
+    let rho0 = st.scheme.eos.rho0 as f64;
+    let max_dev = (0..p.len())
+        .filter(|&i| p.kind[i].is_fluid())
+        .map(|i| ((p.rho[i] as f64 - rho0) / rho0).abs())
+        .fold(0.0, f64::max);
+    let energy = crate::sim::probes::energy(p, &st.scheme);
+    let total: f64 = energy.iter().sum();
+    let drift = st.initial_energy.map(|e0| (total - e0) / e0.abs().max(1e-30));
+    Summary {
+        scene: scene.name.clone(),
+        status: match status {
+            SimStatus::Failed(m) => format!("failed: {m}"),
+            SimStatus::Finished => "finished".into(),
+            SimStatus::Running => "stopped".into(),
+            SimStatus::Paused => "paused".into(),
+        },
+        dimension: D,
+        particles: p.len(),
+        fluid_particles: p.fluid_count(),
+        simulated_time_s: clock.time,
+        advection_steps: clock.advection_steps,
+        acoustic_steps: clock.acoustic_steps,
+        wall_time_s,
+        particle_steps_per_s: clock.particle_steps as f64 / wall_time_s.max(1e-12),
+        wall_s_per_sim_s: wall_time_s / clock.time.max(1e-12),
+        max_density_deviation: if st.scheme.eos.is_gas() { f64::NAN } else { max_dev },
+        energy_drift: drift,
+        stage_share: world.resource::<StageTimers>().shares().into_iter().map(|(k, v)| (k.to_string(), v)).collect(),
+        frames: world.get_resource::<ExportLog>().map(|l| l.frames.len()).unwrap_or(0),
+    }
+}
+
+/// Writes the probe CSVs and `summary.json` into `dir`.
+pub fn write_final_outputs<const D: usize>(world: &mut World, dir: &std::path::Path, wall_time_s: f64) -> std::io::Result<Summary> {
+    let mut q = world.query::<(&Probe, &ProbeSeries)>();
+    for (probe, series) in q.iter(world) {
+        let mut s = format!("time_s,{}\n", series.columns.join(","));
+        for (t, row) in series.times.iter().zip(&series.rows) {
+            s.push_str(&format!("{t}"));
+            for v in row {
+                s.push_str(&format!(",{v}"));
+            }
+            s.push('\n');
+        }
+        write_atomic(&dir.join(format!("probe_{}.csv", probe.spec.name())), s.as_bytes())?;
+    }
+    let summary = summary::<D>(world, wall_time_s);
+    let json = serde_json::to_string_pretty(&summary).expect("summary serialises");
+    write_atomic(&dir.join("summary.json"), json.as_bytes())?;
+    Ok(summary)
+}

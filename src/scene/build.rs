@@ -1,0 +1,231 @@
+//! Turns a validated scene into the core's particle arrays, scheme constants and solid table.
+
+use super::spec::*;
+use crate::core::eos::{EquationOfState, Eos};
+use crate::core::kernel::Kernel;
+use crate::core::particles::{Kind, Particles};
+use crate::core::scheme::{Cfl, Scheme, SolidMotion};
+use crate::core::summation::lattice_sigma;
+use crate::core::vector::Vect;
+use crate::geometry::SolidShape;
+use crate::geometry::shape::for_each_lattice_point;
+
+/// What a solid is, for leak checks and drawing.
+#[derive(Clone, Debug)]
+pub enum SolidGeometry<const D: usize> {
+    /// The tank: fluid belongs inside `interior`.
+    Tank { interior: SolidShape<D>, open_top: bool },
+    /// An obstacle: fluid belongs outside `shape`.
+    Obstacle { shape: SolidShape<D> },
+}
+
+/// One solid body and its boundary particles' owner index.
+#[derive(Clone, Debug)]
+pub struct SolidInfo<const D: usize> {
+    pub name: String,
+    pub geometry: SolidGeometry<D>,
+    pub velocity: Vect<D>,
+}
+
+impl<const D: usize> SolidInfo<D> {
+    /// How far `p` has gone into the solid (positive = inside the wall material).
+    pub fn penetration(&self, p: Vect<D>, offset: Vect<D>) -> f32 {
+        match &self.geometry {
+            SolidGeometry::Tank { interior: SolidShape::Box { min, max }, open_top } => {
+                let mut depth = 0.0f32;
+                for k in 0..D {
+                    depth = depth.max(min[k] + offset[k] - p[k]);
+                    if !(*open_top && k == D - 1) {
+                        depth = depth.max(p[k] - max[k] - offset[k]);
+                    }
+                }
+                depth
+            }
+            SolidGeometry::Tank { .. } => 0.0,
+            SolidGeometry::Obstacle { shape } => -shape.signed_distance(p - offset),
+        }
+    }
+}
+
+/// Numbers derived from a scene once (h, c0, U_ref, layers, fluid height).
+#[derive(Clone, Copy, Debug)]
+pub struct Derived {
+    pub dx: f32,
+    pub h: f32,
+    pub c0: f32,
+    pub reference_velocity: f32,
+    pub wall_layers: usize,
+    /// Height of the fluid (highest top − lowest bottom) along the vertical axis.
+    pub fluid_height: f32,
+    pub gravity_magnitude: f32,
+}
+
+/// Derives h, c0 = 10·√(2gH) (unless set), U_ref and the wall thickness.
+pub fn derive(s: &SceneSpec) -> Derived {
+    let d = s.dimension;
+    let dx = s.particle_spacing as f32;
+    let h = (s.smoothing_ratio * s.particle_spacing) as f32;
+    let vertical = d - 1;
+    let top = s.fluid_blocks.iter().map(|b| b.max[vertical]).fold(f64::MIN, f64::max);
+    let bottom = s.fluid_blocks.iter().map(|b| b.min[vertical]).fold(f64::MAX, f64::min);
+    let fluid_height = (top - bottom) as f32;
+    let g = if s.effects.contains(&Effect::Gravity) { s.gravity.iter().map(|g| g * g).sum::<f64>().sqrt() as f32 } else { 0.0 };
+    let u_max = (2.0 * g * fluid_height).sqrt();
+    let gas_c = match s.fluid.eos {
+        EquationOfState::IdealGas { gamma } => s
+            .fluid_blocks
+            .iter()
+            .map(|b| (gamma as f64 * b.pressure.unwrap_or(0.0) / b.density.unwrap_or(1.0)).sqrt() as f32)
+            .fold(0.0, f32::max),
+        _ => 0.0,
+    };
+    let c0 = s.fluid.sound_speed.map(|c| c as f32).unwrap_or(if gas_c > 0.0 { gas_c } else { 10.0 * u_max });
+    let reference_velocity = s.fluid.reference_velocity.map(|u| u as f32).unwrap_or(if gas_c > 0.0 {
+        gas_c
+    } else if u_max > 0.0 {
+        u_max
+    } else {
+        c0 / 10.0
+    });
+    let support = 2.0 * h;
+    let wall_layers = s.wall_layers.unwrap_or((support / dx - 1e-4).ceil() as usize);
+    Derived { dx, h, c0, reference_velocity, wall_layers, fluid_height, gravity_magnitude: g }
+}
+
+fn vect<const D: usize>(v: &[f64]) -> Vect<D> {
+    Vect::from_slice(v)
+}
+
+/// The core shape of an obstacle spec.
+pub fn solid_shape<const D: usize>(shape: &ShapeSpec) -> SolidShape<D> {
+    match shape {
+        ShapeSpec::Box { min, max } => SolidShape::Box { min: vect(min), max: vect(max) },
+        ShapeSpec::Sphere { center, radius } => SolidShape::Ball { center: vect(center), radius: *radius as f32 },
+        ShapeSpec::Polygon { vertices } => {
+            SolidShape::Polygon { vertices: vertices.iter().map(|v| [v[0] as f32, v[1] as f32]).collect() }
+        }
+    }
+}
+
+/// The scheme constants of a scene.
+pub fn scheme<const D: usize>(s: &SceneSpec, solids: &[SolidInfo<D>]) -> Scheme<D> {
+    let dr = derive(s);
+    let kernel = Kernel::new(s.kernel, D, dr.h);
+    let gravity = if s.effects.contains(&Effect::Gravity) { vect(&s.gravity) } else { Vect::ZERO };
+    Scheme {
+        kernel,
+        eos: Eos { law: s.fluid.eos, rho0: s.fluid.density as f32, c0: dr.c0 },
+        riemann: s.riemann,
+        gravity,
+        viscosity: if s.effects.contains(&Effect::Viscosity) { s.fluid.viscosity as f32 } else { 0.0 },
+        cfl: Cfl { advection: s.cfl.advection as f32, acoustic: s.cfl.acoustic as f32, viscous: s.cfl.viscous as f32 },
+        reference_velocity: dr.reference_velocity,
+        solids: solids.iter().map(|so| SolidMotion { velocity: so.velocity, acceleration: Vect::ZERO }).collect(),
+        lattice_sigma: lattice_sigma::<D>(&kernel, dr.dx),
+    }
+}
+
+/// Coordinates along one tank axis: `layers` outside each face and the interior points, which are
+/// spread evenly so that the first and last sit half a (local) spacing from the faces.
+fn tank_axis(min: f32, max: f32, dx: f32, layers: usize, high_layers: bool) -> Vec<(f32, bool)> {
+    let n = ((max - min) / dx).round().max(1.0) as usize;
+    let step = (max - min) / n as f32;
+    let mut out = Vec::new();
+    for l in (0..layers).rev() {
+        out.push((min - (l as f32 + 0.5) * dx, true));
+    }
+    for k in 0..n {
+        out.push((min + (k as f32 + 0.5) * step, false));
+    }
+    if high_layers {
+        for l in 0..layers {
+            out.push((max + (l as f32 + 0.5) * dx, true));
+        }
+    }
+    out
+}
+
+/// Builds every particle of the scene: fluid blocks (in hydrostatic balance under gravity), tank
+/// walls (solid 0 when there is a tank) and obstacles.
+pub fn build_particles<const D: usize>(s: &SceneSpec) -> (Particles<D>, Vec<SolidInfo<D>>) {
+    let dr = derive(s);
+    let dx = dr.dx;
+    let rho0 = s.fluid.density as f32;
+    let cell_volume = dx.powi(D as i32);
+    let eos = Eos { law: s.fluid.eos, rho0, c0: dr.c0 };
+    let mut parts = Particles::<D>::default();
+    let mut solids = Vec::new();
+
+    for b in &s.fluid_blocks {
+        let (lo, hi): (Vect<D>, Vect<D>) = (vect(&b.min), vect(&b.max));
+        let mut counts = [0usize; D];
+        for k in 0..D {
+            counts[k] = ((hi[k] - lo[k]) / dx).round().max(1.0) as usize;
+        }
+        let v = b.velocity.as_deref().map(vect::<D>).unwrap_or(Vect::ZERO);
+        let start = lo + Vect::splat(0.5 * dx);
+        for_each_lattice_point(start, counts, dx, |x| {
+            let (rho, p, e) = if eos.is_gas() {
+                let rho = b.density.unwrap_or(1.0) as f32;
+                let p = b.pressure.unwrap_or(1.0) as f32;
+                (rho, p, eos.energy_for_state(rho, p))
+            } else {
+                // Start in hydrostatic balance below the block's own top.
+                let depth = (hi[D - 1] - x[D - 1]).max(0.0);
+                let p = rho0 * dr.gravity_magnitude * depth;
+                (eos.density_for_pressure(p), p, 0.0)
+            };
+            let c = eos.sound_speed(rho, p);
+            // Mass from the block's density: a liquid particle holds ρ0·dx^D whatever its compression.
+            let mass = if eos.is_gas() { rho * cell_volume } else { rho0 * cell_volume };
+            parts.push(Kind::Fluid, x, v, rho, p, c, e, mass);
+        });
+    }
+
+    let thickness = dr.wall_layers as f32 * dx;
+    if let Some(t) = &s.tank {
+        let owner = solids.len() as u16;
+        let (lo, hi): (Vect<D>, Vect<D>) = (vect(&t.min), vect(&t.max));
+        let axes: Vec<Vec<(f32, bool)>> =
+            (0..D).map(|k| tank_axis(lo[k], hi[k], dx, dr.wall_layers, !(t.open_top && k == D - 1))).collect();
+        let mut counts = [0usize; D];
+        for k in 0..D {
+            counts[k] = axes[k].len();
+        }
+        let total: usize = counts.iter().product();
+        for code in 0..total {
+            let mut c = code;
+            let mut x = Vect::<D>::ZERO;
+            let mut in_wall = false;
+            for k in 0..D {
+                let (coord, wall) = axes[k][c % counts[k]];
+                c /= counts[k];
+                x[k] = coord;
+                in_wall |= wall;
+            }
+            if in_wall {
+                parts.push(Kind::Boundary(owner), x, Vect::ZERO, rho0, 0.0, dr.c0, 0.0, rho0 * cell_volume);
+            }
+        }
+        solids.push(SolidInfo {
+            name: "tank".into(),
+            geometry: SolidGeometry::Tank { interior: SolidShape::Box { min: lo, max: hi }, open_top: t.open_top },
+            velocity: Vect::ZERO,
+        });
+    }
+
+    for (k, o) in s.obstacles.iter().enumerate() {
+        let owner = solids.len() as u16;
+        let shape = solid_shape::<D>(&o.shape);
+        let velocity = match &o.motion {
+            MotionSpec::Fixed => Vect::ZERO,
+            MotionSpec::Velocity(v) => vect(v),
+        };
+        for x in shape.boundary_lattice(dx, thickness) {
+            parts.push(Kind::Boundary(owner), x, velocity, rho0, 0.0, dr.c0, 0.0, rho0 * cell_volume);
+        }
+        let name = if o.name.is_empty() { format!("obstacle {k}") } else { o.name.clone() };
+        solids.push(SolidInfo { name, geometry: SolidGeometry::Obstacle { shape }, velocity });
+    }
+    (parts, solids)
+}

@@ -1,0 +1,9 @@
+//! Scenes: the RON file format, its loading and validation, and building particles from it.
+
+pub mod build;
+pub mod load;
+pub mod spec;
+pub mod validate;
+
+pub use load::{SceneError, apply_override, load_scene, parse_scene, to_ron};
+pub use spec::*;

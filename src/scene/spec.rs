@@ -1,0 +1,231 @@
+//! The scene file format (RON, SI units): every field a scene can set, with its default.
+//! `docs/scenes.md` documents the same fields for users.
+
+use crate::core::eos::EquationOfState;
+use crate::core::kernel::KernelKind;
+use crate::core::riemann::RiemannOptions;
+use serde::{Deserialize, Serialize};
+
+/// A complete simulation case. (Not called `Scene`: that name is bevy's.)
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SceneSpec {
+    /// Human-readable title.
+    #[serde(default)]
+    pub name: String,
+    /// 1, 2 or 3. In 2D the second axis is vertical; in 3D the third.
+    pub dimension: usize,
+    /// Initial particle spacing dx [m].
+    pub particle_spacing: f64,
+    #[serde(default)]
+    pub kernel: KernelKind,
+    /// h/dx.
+    #[serde(default = "default_smoothing_ratio")]
+    pub smoothing_ratio: f64,
+    pub fluid: FluidSpec,
+    /// Gravity vector [m/s²], one component per dimension; used when `effects` names `Gravity`.
+    #[serde(default)]
+    pub gravity: Vec<f64>,
+    /// Optional physics; anything not listed is not scheduled at all.
+    #[serde(default)]
+    pub effects: Vec<Effect>,
+    #[serde(default)]
+    pub riemann: RiemannOptions,
+    #[serde(default)]
+    pub cfl: CflSpec,
+    /// The tank: a box whose walls are boundary particles outside it.
+    #[serde(default)]
+    pub tank: Option<TankSpec>,
+    /// Layers of dummy particles in walls and obstacles (default: enough to fill the kernel support).
+    #[serde(default)]
+    pub wall_layers: Option<usize>,
+    pub fluid_blocks: Vec<FluidBlock>,
+    #[serde(default)]
+    pub obstacles: Vec<ObstacleSpec>,
+    #[serde(default)]
+    pub probes: Vec<ProbeSpec>,
+    /// Simulated time at which a run stops [s].
+    pub end_time: f64,
+    #[serde(default)]
+    pub output: OutputSpec,
+}
+
+fn default_smoothing_ratio() -> f64 {
+    1.3
+}
+
+/// The fluid's material and closure.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FluidSpec {
+    /// Reference density ρ0 [kg/m³].
+    pub density: f64,
+    /// Dynamic viscosity μ [Pa·s]; used when `effects` names `Viscosity`.
+    #[serde(default)]
+    pub viscosity: f64,
+    #[serde(default)]
+    pub eos: EquationOfState,
+    /// Artificial sound speed c0 [m/s] of a liquid; default 10·√(2gH).
+    #[serde(default)]
+    pub sound_speed: Option<f64>,
+    /// U_ref of the advection time-step criterion [m/s]; default √(2gH) (liquids) or the largest
+    /// initial sound speed (gases).
+    #[serde(default)]
+    pub reference_velocity: Option<f64>,
+}
+
+/// Optional physics a scene can ask for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+pub enum Effect {
+    Gravity,
+    Viscosity,
+    KernelCorrection,
+    #[serde(alias = "DensityReinitialization")]
+    DensityReinitialisation,
+    EnergyEquation,
+    ObstacleMotion,
+}
+
+impl Effect {
+    pub const ALL: [Effect; 6] = [
+        Effect::Gravity,
+        Effect::Viscosity,
+        Effect::KernelCorrection,
+        Effect::DensityReinitialisation,
+        Effect::EnergyEquation,
+        Effect::ObstacleMotion,
+    ];
+}
+
+/// Courant numbers of the dual-criteria stepping.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct CflSpec {
+    pub advection: f64,
+    pub acoustic: f64,
+    pub viscous: f64,
+}
+
+impl Default for CflSpec {
+    fn default() -> Self {
+        Self { advection: 0.25, acoustic: 0.6, viscous: 0.125 }
+    }
+}
+
+/// A rectangular tank; its interior is `min..max`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TankSpec {
+    pub min: Vec<f64>,
+    pub max: Vec<f64>,
+    /// No lid on the vertical axis (default true).
+    #[serde(default = "yes")]
+    pub open_top: bool,
+}
+
+fn yes() -> bool {
+    true
+}
+
+/// A box of fluid on the particle lattice.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FluidBlock {
+    pub min: Vec<f64>,
+    pub max: Vec<f64>,
+    /// Initial velocity (default at rest).
+    #[serde(default)]
+    pub velocity: Option<Vec<f64>>,
+    /// Initial density (gases; liquids start at ρ0 in hydrostatic balance).
+    #[serde(default)]
+    pub density: Option<f64>,
+    /// Initial pressure (gases).
+    #[serde(default)]
+    pub pressure: Option<f64>,
+}
+
+/// A solid body in the fluid.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ObstacleSpec {
+    #[serde(default)]
+    pub name: String,
+    pub shape: ShapeSpec,
+    #[serde(default)]
+    pub motion: MotionSpec,
+}
+
+/// Shape of an obstacle.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub enum ShapeSpec {
+    Box { min: Vec<f64>, max: Vec<f64> },
+    /// A circle in 2D, a sphere in 3D.
+    #[serde(alias = "Circle")]
+    Sphere { center: Vec<f64>, radius: f64 },
+    /// A simple polygon (2D), vertices in order.
+    Polygon { vertices: Vec<[f64; 2]> },
+}
+
+/// How an obstacle moves.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, Default)]
+pub enum MotionSpec {
+    #[default]
+    Fixed,
+    /// Prescribed constant velocity [m/s] (needs the `ObstacleMotion` effect).
+    Velocity(Vec<f64>),
+}
+
+/// A measurement written as a time series.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub enum ProbeSpec {
+    /// Pressure interpolated from the fluid at a point (put it on a wall to get wall pressure).
+    Pressure { name: String, at: Vec<f64> },
+    /// Water height along the vertical line through `at` (horizontal coordinates: 1 in 2D, 2 in 3D).
+    WaterHeight { name: String, at: Vec<f64> },
+    /// Furthest fluid particle along `axis` (surge front), measured from the tank's `min` wall.
+    SurgeFront {
+        name: String,
+        #[serde(default)]
+        axis: usize,
+    },
+    /// Total kinetic, potential (and internal, for gases) energy.
+    Energy { name: String },
+}
+
+impl ProbeSpec {
+    pub fn name(&self) -> &str {
+        match self {
+            ProbeSpec::Pressure { name, .. }
+            | ProbeSpec::WaterHeight { name, .. }
+            | ProbeSpec::SurgeFront { name, .. }
+            | ProbeSpec::Energy { name } => name,
+        }
+    }
+}
+
+/// What a run writes.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct OutputSpec {
+    /// Simulated time between particle frames [s]; 0 writes none.
+    pub interval: f64,
+    /// Simulated time between probe samples [s]; 0 samples every advection step.
+    pub probe_interval: f64,
+    pub format: FrameFormat,
+}
+
+impl Default for OutputSpec {
+    fn default() -> Self {
+        Self { interval: 0.05, probe_interval: 0.0, format: FrameFormat::Vtu }
+    }
+}
+
+/// Format of particle frames.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default, clap::ValueEnum)]
+pub enum FrameFormat {
+    /// VTK unstructured grid with a `.pvd` index (ParaView).
+    #[default]
+    Vtu,
+    /// One CSV row per particle.
+    Csv,
+}

@@ -1,0 +1,169 @@
+//! One plugin per optional effect. A scene that does not name an effect never gets its systems,
+//! so it pays nothing for it (see `tests/schedule_effects.rs`).
+
+use super::plugin::{AcousticSchedule, AcousticSystems, DensitySystems, SphSystems};
+use super::state::*;
+use crate::core::correction::update_correction;
+use crate::core::integrate::{add_body_force, update_pressure};
+use crate::core::particles::Kind;
+use crate::core::rates::energy_rates;
+use crate::core::summation::reinitialise_density;
+use crate::core::viscosity::viscous_acceleration;
+use crate::scene::{Effect, SceneSpec};
+use bevy::prelude::*;
+use std::marker::PhantomData;
+use std::time::Instant;
+
+macro_rules! effect_plugin {
+    ($(#[$doc:meta])* $name:ident) => {
+        $(#[$doc])*
+        pub struct $name<const D: usize>;
+    };
+}
+
+effect_plugin!(
+    /// Gravity as a body force in every acoustic sub-step (it also enters the wall pressure).
+    GravityPlugin
+);
+effect_plugin!(
+    /// Laminar viscosity, evaluated once per advection step.
+    ViscosityPlugin
+);
+effect_plugin!(
+    /// Kernel gradient correction matrices for the continuity equation.
+    KernelCorrectionPlugin
+);
+effect_plugin!(
+    /// Free-surface density reinitialisation by summation, once per advection step.
+    DensityReinitialisationPlugin
+);
+effect_plugin!(
+    /// Internal-energy equation (ideal gases).
+    EnergyEquationPlugin
+);
+effect_plugin!(
+    /// Prescribed motion of obstacles: their boundary particles carry the body's velocity.
+    ObstacleMotionPlugin
+);
+
+impl<const D: usize> Plugin for GravityPlugin<D> {
+    fn build(&self, app: &mut App) {
+        app.add_systems(AcousticSchedule, apply_gravity::<D>.in_set(AcousticSystems::BodyForces));
+    }
+}
+
+impl<const D: usize> Plugin for ViscosityPlugin<D> {
+    fn build(&self, app: &mut App) {
+        app.add_systems(FixedUpdate, viscous_forces::<D>.in_set(SphSystems::Forces));
+    }
+}
+
+impl<const D: usize> Plugin for KernelCorrectionPlugin<D> {
+    fn build(&self, app: &mut App) {
+        app.add_systems(FixedUpdate, kernel_correction::<D>.in_set(DensitySystems::Correct));
+    }
+}
+
+impl<const D: usize> Plugin for DensityReinitialisationPlugin<D> {
+    fn build(&self, app: &mut App) {
+        app.add_systems(FixedUpdate, density_reinitialisation::<D>.in_set(DensitySystems::Reinitialise));
+    }
+}
+
+impl<const D: usize> Plugin for EnergyEquationPlugin<D> {
+    fn build(&self, app: &mut App) {
+        app.add_systems(AcousticSchedule, energy_equation::<D>.in_set(AcousticSystems::Momentum));
+    }
+}
+
+impl<const D: usize> Plugin for ObstacleMotionPlugin<D> {
+    fn build(&self, app: &mut App) {
+        app.add_systems(FixedUpdate, (prescribe_solid_velocities::<D>.in_set(SphSystems::Prepare), track_solid_offsets::<D>.in_set(SphSystems::Diagnostics)));
+    }
+}
+
+/// The effect plugins a scene names.
+pub struct EffectPlugins<const D: usize> {
+    effects: Vec<Effect>,
+    _dim: PhantomData<[(); D]>,
+}
+
+impl<const D: usize> EffectPlugins<D> {
+    pub fn for_scene(scene: &SceneSpec) -> Self {
+        let mut effects = scene.effects.clone();
+        effects.sort();
+        effects.dedup();
+        Self { effects, _dim: PhantomData }
+    }
+}
+
+impl<const D: usize> Plugin for EffectPlugins<D> {
+    fn build(&self, app: &mut App) {
+        for e in &self.effects {
+            match e {
+                Effect::Gravity => app.add_plugins(GravityPlugin::<D>),
+                Effect::Viscosity => app.add_plugins(ViscosityPlugin::<D>),
+                Effect::KernelCorrection => app.add_plugins(KernelCorrectionPlugin::<D>),
+                Effect::DensityReinitialisation => app.add_plugins(DensityReinitialisationPlugin::<D>),
+                Effect::EnergyEquation => app.add_plugins(EnergyEquationPlugin::<D>),
+                Effect::ObstacleMotion => app.add_plugins(ObstacleMotionPlugin::<D>),
+            };
+        }
+    }
+}
+
+fn apply_gravity<const D: usize>(mut st: ResMut<SphState<D>>) {
+    let g = st.scheme.gravity;
+    add_body_force(&mut st.particles, g);
+}
+
+fn viscous_forces<const D: usize>(mut st: ResMut<SphState<D>>, mut timers: ResMut<StageTimers>, mut work: ResMut<WorkCounters>) {
+    let t0 = Instant::now();
+    let st = &mut *st;
+    work.viscous_pairs += viscous_acceleration(&mut st.particles, &st.neighbours, &st.scheme);
+    timers.add(Stage::Forces, t0);
+}
+
+fn kernel_correction<const D: usize>(mut st: ResMut<SphState<D>>, mut timers: ResMut<StageTimers>, mut work: ResMut<WorkCounters>) {
+    let t0 = Instant::now();
+    let st = &mut *st;
+    work.correction_pairs += update_correction(&mut st.particles, &st.neighbours);
+    timers.add(Stage::Density, t0);
+}
+
+fn density_reinitialisation<const D: usize>(mut st: ResMut<SphState<D>>, mut timers: ResMut<StageTimers>, mut work: ResMut<WorkCounters>) {
+    let t0 = Instant::now();
+    let st = &mut *st;
+    work.reinitialisation_pairs += reinitialise_density(&mut st.particles, &st.neighbours, &st.scheme);
+    update_pressure(&mut st.particles, &st.scheme);
+    timers.add(Stage::Density, t0);
+}
+
+fn energy_equation<const D: usize>(mut st: ResMut<SphState<D>>, mut work: ResMut<WorkCounters>) {
+    let st = &mut *st;
+    work.energy_pairs += energy_rates(&mut st.particles, &st.neighbours, &st.scheme);
+}
+
+/// Copies each solid's prescribed velocity onto its boundary particles (and into the scheme).
+fn prescribe_solid_velocities<const D: usize>(mut st: ResMut<SphState<D>>, mut timers: ResMut<StageTimers>) {
+    let t0 = Instant::now();
+    let st = &mut *st;
+    for (k, s) in st.solids.iter().enumerate() {
+        st.scheme.solids[k].velocity = s.velocity;
+    }
+    let solids = &st.scheme.solids;
+    for (v, kind) in st.particles.vel.iter_mut().zip(&st.particles.kind) {
+        if let Kind::Boundary(owner) = kind {
+            *v = solids[*owner as usize].velocity;
+        }
+    }
+    timers.add(Stage::Sync, t0);
+}
+
+/// Accumulates how far each solid has moved (its boundary particles drift with it).
+fn track_solid_offsets<const D: usize>(mut st: ResMut<SphState<D>>, clock: Res<SimClock>) {
+    let st = &mut *st;
+    for (off, s) in st.solid_offsets.iter_mut().zip(&st.scheme.solids) {
+        *off += s.velocity * clock.dt_advection as f32;
+    }
+}

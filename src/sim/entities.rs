@@ -1,0 +1,131 @@
+//! Particles, solids and probes as entities, and the cheap copy of core state into them.
+
+use super::probes::{Probe, ProbeSeries};
+use super::state::*;
+use crate::core::particles::Kind;
+use crate::scene::build::SolidGeometry;
+use bevy::prelude::*;
+use std::time::Instant;
+
+/// A particle; `id` indexes the core's `slot_of_id`.
+#[derive(Component, Clone, Copy, Debug)]
+pub struct Particle {
+    pub id: u32,
+    pub fluid: bool,
+}
+
+/// A particle's state as of the last advection step (3 components whatever the dimension).
+#[derive(Component, Clone, Copy, Debug, Default)]
+pub struct ParticleState {
+    pub position: [f32; 3],
+    pub velocity: [f32; 3],
+    pub density: f32,
+    pub pressure: f32,
+}
+
+/// A solid body: the tank or an obstacle. Its boundary particles are its children.
+#[derive(Component, Clone, Debug)]
+pub struct Solid {
+    pub index: u16,
+    pub name: String,
+}
+
+/// Marks the tank's solid.
+#[derive(Component, Clone, Copy, Debug)]
+pub struct Tank;
+
+/// Marks an obstacle's solid.
+#[derive(Component, Clone, Copy, Debug)]
+pub struct Obstacle;
+
+/// How far a solid has moved from its scene position, and its velocity.
+#[derive(Component, Clone, Copy, Debug, Default)]
+pub struct SolidPose {
+    pub offset: [f32; 3],
+    pub velocity: [f32; 3],
+}
+
+/// Particle entities by particle id.
+#[derive(Resource, Clone, Debug, Default)]
+pub struct ParticleEntities(pub Vec<Entity>);
+
+fn pad<const D: usize>(v: crate::core::vector::Vect<D>) -> [f32; 3] {
+    let mut out = [0.0; 3];
+    out[..D].copy_from_slice(&v.0);
+    out
+}
+
+/// Startup: one entity per solid, per particle (boundary particles as children of their solid)
+/// and per probe.
+pub fn spawn_entities<const D: usize>(world: &mut World) {
+    let (solids, particles, probes) = {
+        let st = world.resource::<SphState<D>>();
+        let solids: Vec<(String, bool, [f32; 3])> = st
+            .solids
+            .iter()
+            .map(|s| (s.name.clone(), matches!(s.geometry, SolidGeometry::Tank { .. }), pad(s.velocity)))
+            .collect();
+        let p = &st.particles;
+        let mut by_id: Vec<(u32, Kind, ParticleState)> = (0..p.len())
+            .map(|i| {
+                (p.id[i], p.kind[i], ParticleState { position: pad(p.pos[i]), velocity: pad(p.vel[i]), density: p.rho[i], pressure: p.p[i] })
+            })
+            .collect();
+        by_id.sort_by_key(|x| x.0);
+        let probes = world.resource::<super::plugin::ActiveScene>().0.probes.clone();
+        (solids, by_id, probes)
+    };
+    let solid_entities: Vec<Entity> = solids
+        .into_iter()
+        .enumerate()
+        .map(|(k, (name, tank, velocity))| {
+            let mut e = world.spawn((Solid { index: k as u16, name }, SolidPose { offset: [0.0; 3], velocity }));
+            if tank {
+                e.insert(Tank);
+            } else {
+                e.insert(Obstacle);
+            }
+            e.id()
+        })
+        .collect();
+    let mut entities = Vec::with_capacity(particles.len());
+    let fluid: Vec<_> = particles.iter().filter(|x| x.1.is_fluid()).map(|&(id, _, s)| (Particle { id, fluid: true }, s)).collect();
+    let fluid_ids: Vec<u32> = particles.iter().filter(|x| x.1.is_fluid()).map(|x| x.0).collect();
+    let mut pairs: Vec<(u32, Entity)> = fluid_ids.into_iter().zip(world.spawn_batch(fluid)).collect();
+    let boundary: Vec<_> = particles
+        .iter()
+        .filter_map(|&(id, kind, s)| match kind {
+            Kind::Boundary(owner) => Some((id, (Particle { id, fluid: false }, s, ChildOf(solid_entities[owner as usize])))),
+            Kind::Fluid => None,
+        })
+        .collect();
+    let boundary_ids: Vec<u32> = boundary.iter().map(|b| b.0).collect();
+    pairs.extend(boundary_ids.into_iter().zip(world.spawn_batch(boundary.into_iter().map(|b| b.1))));
+    pairs.sort_by_key(|p| p.0);
+    entities.extend(pairs.into_iter().map(|p| p.1));
+    world.insert_resource(ParticleEntities(entities));
+    for spec in probes {
+        world.spawn((Probe { spec: spec.clone() }, ProbeSeries::for_probe(&spec)));
+    }
+}
+
+/// Writeback: core arrays into `ParticleState` components and solid poses, in parallel.
+pub fn writeback<const D: usize>(
+    st: Res<SphState<D>>,
+    mut particles: Query<(&Particle, &mut ParticleState)>,
+    mut solids: Query<(&Solid, &mut SolidPose)>,
+    mut timers: ResMut<StageTimers>,
+) {
+    let t0 = Instant::now();
+    let p = &st.particles;
+    particles.par_iter_mut().for_each(|(particle, mut state)| {
+        let k = st.slot_of_id[particle.id as usize] as usize;
+        *state = ParticleState { position: pad(p.pos[k]), velocity: pad(p.vel[k]), density: p.rho[k], pressure: p.p[k] };
+    });
+    for (solid, mut pose) in &mut solids {
+        let k = solid.index as usize;
+        pose.offset = pad(st.solid_offsets[k]);
+        pose.velocity = pad(st.scheme.solids[k].velocity);
+    }
+    timers.add(Stage::Sync, t0);
+}

@@ -1,0 +1,14 @@
+//! The ECS layer: `SphPlugin` and its system sets, effect plugins, entities, probes, and the
+//! headless app builder. It owns scheduling and moves data in and out of [`crate::core`].
+
+pub mod app;
+pub mod effects;
+pub mod entities;
+pub mod plugin;
+pub mod probes;
+pub mod stages;
+pub mod state;
+
+pub use app::{headless_app, run_headless};
+pub use plugin::{AcousticSchedule, AcousticSystems, ActiveScene, SphPlugin, SphSystems};
+pub use state::{SimClock, SimStatus, SphState, StageTimers, WorkCounters};

@@ -1,0 +1,178 @@
+//! Probes: wall pressure, water height, surge front and energy, sampled into time series.
+
+use super::state::*;
+use crate::core::grid::CellGrid;
+use crate::core::particles::Particles;
+use crate::core::scheme::Scheme;
+use crate::core::vector::Vect;
+use crate::scene::ProbeSpec;
+use crate::scene::build::SolidGeometry;
+use crate::geometry::SolidShape;
+use bevy::prelude::*;
+use std::time::Instant;
+
+/// A measurement point, line or integral of the scene.
+#[derive(Component, Clone, Debug)]
+pub struct Probe {
+    pub spec: ProbeSpec,
+}
+
+/// The samples of one probe: a time column and named value columns.
+#[derive(Component, Clone, Debug, Default)]
+pub struct ProbeSeries {
+    pub columns: Vec<&'static str>,
+    pub times: Vec<f64>,
+    pub rows: Vec<Vec<f64>>,
+}
+
+impl ProbeSeries {
+    pub fn for_probe(spec: &ProbeSpec) -> Self {
+        let columns = match spec {
+            ProbeSpec::Pressure { .. } => vec!["pressure_pa"],
+            ProbeSpec::WaterHeight { .. } => vec!["height_m"],
+            ProbeSpec::SurgeFront { .. } => vec!["front_m"],
+            ProbeSpec::Energy { .. } => vec!["kinetic_j", "potential_j", "internal_j", "total_j"],
+        };
+        Self { columns, ..default() }
+    }
+}
+
+/// When the next probe sample is due.
+#[derive(Resource, Default, Clone, Copy, Debug)]
+pub struct ProbeClock {
+    pub next: f64,
+}
+
+/// Σ over fluid particles within the kernel support of `x` of f(j, V_j W(|x − x_j|)).
+fn for_fluid_near<const D: usize>(
+    parts: &Particles<D>,
+    grid: &CellGrid<D>,
+    scheme: &Scheme<D>,
+    x: Vect<D>,
+    mut f: impl FnMut(usize, f32),
+) {
+    let support = scheme.kernel.support();
+    grid.for_each_near(x, |j| {
+        if parts.kind[j].is_fluid() {
+            let r = (parts.pos[j] - x).norm();
+            if r < support {
+                f(j, parts.volume(j) * scheme.kernel.value(r));
+            }
+        }
+    });
+}
+
+/// Pressure at `x` by Shepard interpolation over fluid neighbours (0 when dry).
+pub fn pressure_at<const D: usize>(st: &SphState<D>, x: Vect<D>) -> f64 {
+    let (mut num, mut den) = (0.0f64, 0.0f64);
+    for_fluid_near(&st.particles, &st.grid, &st.scheme, x, |j, w| {
+        num += (w * st.particles.p[j]) as f64;
+        den += w as f64;
+    });
+    // Below a tenth of a full support the point is effectively dry.
+    if den > 0.1 { num / den } else { 0.0 }
+}
+
+/// Wet length along the vertical line through horizontal position `at`: samples every dx/2 whose
+/// kernel-interpolated fluid fraction is at least one half. Spray above a gap counts only for its
+/// own thickness, which is what a resistive wave gauge measures.
+pub fn water_height_at<const D: usize>(st: &SphState<D>, at: &[f64]) -> f64 {
+    let dx = st.dx;
+    let (lo, hi) = vertical_range(st);
+    let step = 0.5 * dx;
+    let mut x = Vect::<D>::ZERO;
+    for k in 0..D - 1 {
+        x[k] = at[k] as f32;
+    }
+    let n = ((hi - lo) / step).ceil() as usize;
+    let mut wet = 0usize;
+    for s in 0..n {
+        x[D - 1] = lo + (s as f32 + 0.5) * step;
+        let mut phi = 0.0f32;
+        for_fluid_near(&st.particles, &st.grid, &st.scheme, x, |_, w| phi += w);
+        if phi >= 0.5 {
+            wet += 1;
+        }
+    }
+    wet as f64 * step as f64
+}
+
+/// Vertical extent to scan: the tank floor (or lowest fluid) to the highest fluid particle.
+fn vertical_range<const D: usize>(st: &SphState<D>) -> (f32, f32) {
+    let p = &st.particles;
+    let top = (0..p.len()).filter(|&i| p.kind[i].is_fluid()).map(|i| p.pos[i][D - 1]).fold(f32::MIN, f32::max);
+    let floor = st
+        .solids
+        .iter()
+        .find_map(|s| match &s.geometry {
+            SolidGeometry::Tank { interior: SolidShape::Box { min, .. }, .. } => Some(min[D - 1]),
+            _ => None,
+        })
+        .unwrap_or_else(|| (0..p.len()).filter(|&i| p.kind[i].is_fluid()).map(|i| p.pos[i][D - 1]).fold(f32::MAX, f32::min));
+    (floor, top + st.dx)
+}
+
+/// Furthest fluid position along `axis` plus half a spacing, from the tank's `min` wall.
+pub fn surge_front<const D: usize>(st: &SphState<D>, axis: usize) -> f64 {
+    let p = &st.particles;
+    let origin = st
+        .solids
+        .iter()
+        .find_map(|s| match &s.geometry {
+            SolidGeometry::Tank { interior: SolidShape::Box { min, .. }, .. } => Some(min[axis]),
+            _ => None,
+        })
+        .unwrap_or(0.0);
+    let front = (0..p.len()).filter(|&i| p.kind[i].is_fluid()).map(|i| p.pos[i][axis]).fold(f32::MIN, f32::max);
+    (front + 0.5 * st.dx - origin) as f64
+}
+
+/// Kinetic, potential (relative to the origin, −m g·x) and internal energy of the fluid.
+pub fn energy<const D: usize>(parts: &Particles<D>, scheme: &Scheme<D>) -> [f64; 3] {
+    let (mut k, mut u, mut e) = (0.0f64, 0.0f64, 0.0f64);
+    for i in 0..parts.len() {
+        if parts.kind[i].is_fluid() {
+            let m = parts.mass[i] as f64;
+            k += 0.5 * m * parts.vel[i].norm_squared() as f64;
+            u -= m * scheme.gravity.dot(parts.pos[i]) as f64;
+            e += m * parts.e[i] as f64;
+        }
+    }
+    [k, u, e]
+}
+
+/// Samples every probe when due (every advection step when `probe_interval` is 0).
+pub fn sample_probes<const D: usize>(
+    st: Res<SphState<D>>,
+    clock: Res<SimClock>,
+    scene: Res<super::plugin::ActiveScene>,
+    mut next: ResMut<ProbeClock>,
+    mut probes: Query<(&Probe, &mut ProbeSeries)>,
+    mut timers: ResMut<StageTimers>,
+) {
+    let t0 = Instant::now();
+    let interval = scene.0.output.probe_interval;
+    if clock.time + 1e-12 < next.next && !clock.finished() {
+        return;
+    }
+    next.next = if interval > 0.0 { (clock.time / interval).floor() * interval + interval } else { clock.time };
+    for (probe, mut series) in &mut probes {
+        let row = sample(&st, &probe.spec);
+        series.times.push(clock.time);
+        series.rows.push(row);
+    }
+    timers.add(Stage::Diagnostics, t0);
+}
+
+/// One sample of one probe.
+pub fn sample<const D: usize>(st: &SphState<D>, spec: &ProbeSpec) -> Vec<f64> {
+    match spec {
+        ProbeSpec::Pressure { at, .. } => vec![pressure_at(st, Vect::from_slice(at))],
+        ProbeSpec::WaterHeight { at, .. } => vec![water_height_at(st, at)],
+        ProbeSpec::SurgeFront { axis, .. } => vec![surge_front(st, *axis)],
+        ProbeSpec::Energy { .. } => {
+            let [k, u, e] = energy(&st.particles, &st.scheme);
+            vec![k, u, e, k + u + e]
+        }
+    }
+}

@@ -1,0 +1,171 @@
+//! The systems of the core schedule: thin wrappers that time a stage and call the numerical core.
+
+use super::plugin::{AcousticSchedule, SubstepDt};
+use super::state::*;
+use crate::core::grid::{build_neighbours, sort_by_cell};
+use crate::core::integrate;
+use crate::core::rates::{continuity_rates, momentum_rates};
+use crate::core::vector::Vect;
+use crate::scene::SceneSpec;
+use crate::scene::build::{build_particles, derive, scheme};
+use bevy::prelude::*;
+use std::time::Instant;
+
+/// Builds the core state of a scene (particles sorted, lists ready, pressures consistent).
+pub fn new_state<const D: usize>(scene: &SceneSpec) -> SphState<D> {
+    let (particles, solids) = build_particles::<D>(scene);
+    let scheme = scheme::<D>(scene, &solids);
+    let n = particles.len();
+    let mut st = SphState {
+        particles,
+        grid: Default::default(),
+        neighbours: Default::default(),
+        scheme,
+        solid_offsets: vec![Vect::ZERO; solids.len()],
+        solids,
+        slot_of_id: (0..n as u32).collect(),
+        dx: derive(scene).dx,
+        initial_energy: None,
+    };
+    rebuild_lists(&mut st);
+    st
+}
+
+/// Sort, refresh `slot_of_id`, rebuild neighbour lists.
+fn rebuild_lists<const D: usize>(st: &mut SphState<D>) {
+    let support = st.scheme.kernel.support();
+    st.grid = sort_by_cell(&mut st.particles, support);
+    for (k, &id) in st.particles.id.iter().enumerate() {
+        st.slot_of_id[id as usize] = k as u32;
+    }
+    build_neighbours(&st.particles, &st.grid, &st.scheme.kernel, &mut st.neighbours);
+}
+
+/// Bin: counting sort into cells and neighbour lists with frozen pair geometry.
+pub fn bin_and_list<const D: usize>(mut st: ResMut<SphState<D>>, mut timers: ResMut<StageTimers>, mut work: ResMut<WorkCounters>) {
+    let t0 = Instant::now();
+    rebuild_lists(&mut st);
+    work.neighbour_pairs += st.neighbours.pair_count() as u64;
+    timers.add(Stage::Bin, t0);
+}
+
+/// Integrate: acoustic sub-steps until this advection step's Δt_adv is used up.
+pub fn run_acoustic_substeps<const D: usize>(world: &mut World) {
+    let t0 = Instant::now();
+    let viscous = world.resource::<SphState<D>>().scheme.viscosity > 0.0;
+    let (dt_adv, remaining_time) = {
+        let st = world.resource::<SphState<D>>();
+        let clock = world.resource::<SimClock>();
+        let dt = integrate::advection_dt(&st.particles, &st.scheme, viscous) as f64;
+        (dt, clock.end_time - clock.time)
+    };
+    // Land exactly on end_time rather than overshooting it.
+    let dt_adv = dt_adv.min(remaining_time.max(0.0));
+    world.resource_mut::<SimClock>().dt_advection = dt_adv;
+    let mut used = 0.0f64;
+    let n = world.resource::<SphState<D>>().particles.len() as u64;
+    while used < dt_adv * (1.0 - 1e-9) {
+        let dt_ac = {
+            let st = world.resource::<SphState<D>>();
+            integrate::acoustic_dt(&st.particles, &st.scheme) as f64
+        };
+        let dt = dt_ac.min(dt_adv - used);
+        world.resource_mut::<SubstepDt>().0 = dt as f32;
+        world.run_schedule(AcousticSchedule);
+        used += dt;
+        let mut clock = world.resource_mut::<SimClock>();
+        clock.acoustic_steps += 1;
+        clock.dt_acoustic = dt;
+        clock.particle_steps += n;
+    }
+    world.resource_mut::<StageTimers>().add(Stage::Integrate, t0);
+}
+
+/// ρ += ½Δt·dρ/dt (rates of the previous sub-step), then p and c.
+pub fn half_kick_density_and_pressure<const D: usize>(mut st: ResMut<SphState<D>>, dt: Res<SubstepDt>) {
+    let st = &mut *st;
+    integrate::kick_density(&mut st.particles, 0.5 * dt.0);
+    integrate::update_pressure(&mut st.particles, &st.scheme);
+}
+
+/// Riemann momentum rates.
+pub fn riemann_momentum<const D: usize>(mut st: ResMut<SphState<D>>, mut work: ResMut<WorkCounters>) {
+    let st = &mut *st;
+    work.pressure_pairs += momentum_rates(&mut st.particles, &st.neighbours, &st.scheme);
+}
+
+/// v += Δt·dv/dt, then the first half drift.
+pub fn kick_velocity_half_drift<const D: usize>(mut st: ResMut<SphState<D>>, dt: Res<SubstepDt>) {
+    integrate::kick_velocity(&mut st.particles, dt.0);
+    integrate::drift(&mut st.particles, 0.5 * dt.0);
+}
+
+/// Riemann continuity rates with the new velocities.
+pub fn riemann_continuity<const D: usize>(mut st: ResMut<SphState<D>>, mut work: ResMut<WorkCounters>) {
+    let st = &mut *st;
+    work.pressure_pairs += continuity_rates(&mut st.particles, &st.neighbours, &st.scheme);
+}
+
+/// ρ += ½Δt·dρ/dt, second half drift.
+pub fn half_kick_density_half_drift<const D: usize>(mut st: ResMut<SphState<D>>, dt: Res<SubstepDt>) {
+    integrate::kick_density(&mut st.particles, 0.5 * dt.0);
+    integrate::drift(&mut st.particles, 0.5 * dt.0);
+}
+
+/// Advance the clock by the step just taken.
+pub fn advance_clock<const D: usize>(mut clock: ResMut<SimClock>, mut status: ResMut<SimStatus>) {
+    clock.time += clock.dt_advection;
+    clock.advection_steps += 1;
+    if clock.finished() && *status == SimStatus::Running {
+        *status = SimStatus::Finished;
+    }
+}
+
+/// Largest density deviation |ρ−ρ0|/ρ0 a liquid may reach before the run is stopped, as a multiple
+/// of U_ref/c0. An impact at speed U compresses by about U/c0 (acoustic pressure ρ0·c0·U), so
+/// three times the largest physical value is a blow-up, not a splash (0.3 for c0 = 10·U_ref).
+pub const RUNAWAY_FACTOR: f32 = 3.0;
+
+/// Guard: stop on a non-finite value or runaway density, naming where it happened.
+pub fn guard<const D: usize>(
+    st: Res<SphState<D>>,
+    clock: Res<SimClock>,
+    mut status: ResMut<SimStatus>,
+    mut timers: ResMut<StageTimers>,
+) {
+    let t0 = Instant::now();
+    let p = &st.particles;
+    let rho0 = st.scheme.eos.rho0;
+    let gas = st.scheme.eos.is_gas();
+    let bound = RUNAWAY_FACTOR * st.scheme.reference_velocity / st.scheme.eos.c0;
+    let bad = (0..p.len()).find(|&i| {
+        p.kind[i].is_fluid()
+            && (!p.pos[i].is_finite()
+                || !p.vel[i].is_finite()
+                || !p.rho[i].is_finite()
+                || !p.p[i].is_finite()
+                || p.rho[i] <= 0.0
+                || (gas && p.p[i] < 0.0)
+                || (!gas && ((p.rho[i] - rho0) / rho0).abs() > bound))
+    });
+    if let Some(i) = bad {
+        *status = SimStatus::Failed(format!(
+            "guard tripped after advection step {} (t = {:.6} s, stage integrate): particle id {} at {:?} has \
+             density {} (ρ0 = {rho0}, runaway bound {bound:.3} relative), pressure {}, velocity {:?}",
+            clock.advection_steps,
+            clock.time,
+            p.id[i],
+            p.pos[i].0,
+            p.rho[i],
+            p.p[i],
+            p.vel[i].0
+        ));
+    }
+    timers.add(Stage::Diagnostics, t0);
+}
+
+/// PostStartup: remember the initial total energy for the drift diagnostic.
+pub fn record_initial_energy<const D: usize>(mut st: ResMut<SphState<D>>) {
+    let e = crate::sim::probes::energy(&st.particles, &st.scheme);
+    st.initial_energy = Some(e.iter().sum());
+}

@@ -1,0 +1,128 @@
+//! Resources shared by the SPH systems: the core arrays, the clock, work counters and stage timers.
+
+use crate::core::grid::{CellGrid, NeighbourList};
+use crate::core::particles::Particles;
+use crate::core::scheme::Scheme;
+use crate::core::vector::Vect;
+use crate::scene::build::SolidInfo;
+use bevy::prelude::*;
+use std::time::Instant;
+
+/// The simulation's particles in core layout, with their grid, neighbour lists and scheme.
+#[derive(Resource)]
+pub struct SphState<const D: usize> {
+    pub particles: Particles<D>,
+    pub grid: CellGrid<D>,
+    pub neighbours: NeighbourList<D>,
+    pub scheme: Scheme<D>,
+    pub solids: Vec<SolidInfo<D>>,
+    /// Displacement of each solid since the start (prescribed motion).
+    pub solid_offsets: Vec<Vect<D>>,
+    /// `slot_of_id[id]` is the particle's current index in the sorted arrays.
+    pub slot_of_id: Vec<u32>,
+    pub dx: f32,
+    /// Initial total energy, for the drift diagnostic.
+    pub initial_energy: Option<f64>,
+}
+
+/// Simulated time and step counts.
+#[derive(Resource, Default, Clone, Debug)]
+pub struct SimClock {
+    pub time: f64,
+    pub end_time: f64,
+    pub advection_steps: u64,
+    pub acoustic_steps: u64,
+    /// Δt of the current advection step.
+    pub dt_advection: f64,
+    /// Δt of the last acoustic sub-step.
+    pub dt_acoustic: f64,
+    /// Sum over steps of (all particles × acoustic sub-steps).
+    pub particle_steps: u64,
+}
+
+impl SimClock {
+    pub fn finished(&self) -> bool {
+        self.time >= self.end_time * (1.0 - 1e-9)
+    }
+}
+
+/// Whether the run goes on.
+#[derive(Resource, Default, Clone, Debug, PartialEq)]
+pub enum SimStatus {
+    #[default]
+    Running,
+    /// Stopped by the user (window) — systems skip.
+    Paused,
+    /// Reached `end_time`.
+    Finished,
+    /// The guard tripped; the message names step, time, stage, particle and value.
+    Failed(String),
+}
+
+/// Stages timed and counted.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Stage {
+    /// Moving data between ECS components and the core arrays.
+    Sync,
+    Bin,
+    Density,
+    Forces,
+    Integrate,
+    Diagnostics,
+}
+
+impl Stage {
+    pub const ALL: [Stage; 6] = [Stage::Sync, Stage::Bin, Stage::Density, Stage::Forces, Stage::Integrate, Stage::Diagnostics];
+    pub fn name(self) -> &'static str {
+        match self {
+            Stage::Sync => "sync",
+            Stage::Bin => "bin",
+            Stage::Density => "density",
+            Stage::Forces => "forces",
+            Stage::Integrate => "integrate",
+            Stage::Diagnostics => "diagnostics",
+        }
+    }
+}
+
+/// Wall-clock seconds spent per stage since the start.
+#[derive(Resource, Default, Clone, Debug)]
+pub struct StageTimers {
+    pub seconds: [f64; 6],
+}
+
+impl StageTimers {
+    pub fn add(&mut self, stage: Stage, since: Instant) {
+        self.seconds[stage as usize] += since.elapsed().as_secs_f64();
+    }
+    pub fn total(&self) -> f64 {
+        self.seconds.iter().sum()
+    }
+    /// Fraction of the timed wall time per stage.
+    pub fn shares(&self) -> Vec<(&'static str, f64)> {
+        let total = self.total().max(1e-12);
+        Stage::ALL.iter().map(|s| (s.name(), self.seconds[*s as usize] / total)).collect()
+    }
+}
+
+/// Pair evaluations per kind of work since the start: proof of what a scene pays for.
+#[derive(Resource, Default, Clone, Debug)]
+pub struct WorkCounters {
+    pub neighbour_pairs: u64,
+    pub pressure_pairs: u64,
+    pub viscous_pairs: u64,
+    pub correction_pairs: u64,
+    pub reinitialisation_pairs: u64,
+    pub energy_pairs: u64,
+}
+
+impl WorkCounters {
+    pub fn total(&self) -> u64 {
+        self.neighbour_pairs
+            + self.pressure_pairs
+            + self.viscous_pairs
+            + self.correction_pairs
+            + self.reinitialisation_pairs
+            + self.energy_pairs
+    }
+}
