@@ -102,8 +102,8 @@ impl Kernel {
                 }
                 let t = 1.0 - 0.5 * q;
                 if self.one_d {
-                    // d/dq [(1-q/2)^3 (1.5q+1)] = -1.5 (1-q/2)^2 (1.5q+1) + 1.5 (1-q/2)^3 = -3.75 q (1-q/2)^2
-                    self.alpha * (-3.75 * q * t * t) * self.inv_h
+                    // d/dq [(1-q/2)^3 (1.5q+1)] = -1.5 (1-q/2)^2 (1.5q+1) + 1.5 (1-q/2)^3 = -3 q (1-q/2)^2
+                    self.alpha * (-3.0 * q * t * t) * self.inv_h
                 } else {
                     // d/dq [(1-q/2)^4 (2q+1)] = -5 q (1-q/2)^3
                     self.alpha * (-5.0 * q * t * t * t) * self.inv_h

@@ -82,6 +82,18 @@ impl<const D: usize> Plugin for ObstacleMotionPlugin<D> {
     }
 }
 
+/// The systems an effect adds (function names), for tests and diagnostics that inspect a schedule.
+pub fn systems_of(effect: Effect) -> &'static [&'static str] {
+    match effect {
+        Effect::Gravity => &["apply_gravity"],
+        Effect::Viscosity => &["viscous_forces"],
+        Effect::KernelCorrection => &["kernel_correction"],
+        Effect::DensityReinitialisation => &["density_reinitialisation"],
+        Effect::EnergyEquation => &["energy_equation"],
+        Effect::ObstacleMotion => &["prescribe_solid_velocities", "track_solid_offsets"],
+    }
+}
+
 /// The effect plugins a scene names.
 pub struct EffectPlugins<const D: usize> {
     effects: Vec<Effect>,

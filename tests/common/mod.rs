@@ -1,0 +1,25 @@
+//! Helpers shared by the integration tests: load a shipped scene, run it headless.
+#![allow(dead_code)]
+
+use bevy::prelude::*;
+use sluice::scene::{SceneSpec, load_scene};
+use sluice::sim::{SimStatus, headless_app, run_headless};
+use std::path::Path;
+
+/// Loads `scenes/<name>` with overrides; panics with the scene error (tests only).
+pub fn scene(name: &str, overrides: &[&str]) -> SceneSpec {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes").join(name);
+    let overrides: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
+    load_scene(&path, &overrides).unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// Runs `scene` headless to `until` (or its end), calling `each` after every advection step;
+/// panics if the run fails.
+pub fn run(scene: SceneSpec, until: Option<f64>, each: impl FnMut(&mut App)) -> App {
+    let mut app = headless_app(scene, None);
+    let status = run_headless(&mut app, until, each);
+    if let SimStatus::Failed(msg) = status {
+        panic!("run failed: {msg}");
+    }
+    app
+}
