@@ -2,6 +2,7 @@
 //! optionally writes JSON records. Throughput counts every particle (fluid and boundary) times
 //! acoustic sub-steps per wall second.
 
+use crate::reference::martin_moyce::{relative_errors, surge_front_table};
 use crate::scene::{SceneSpec, load_scene};
 use crate::sim::{SimClock, SphState, StageTimers, headless_app};
 use clap::Args;
@@ -15,7 +16,8 @@ pub struct BenchArgs {
     /// Write the records as JSON here.
     #[arg(long)]
     pub json: Option<PathBuf>,
-    /// Advection steps per case (after 5 warm-up steps).
+    /// Advection steps per throughput case (after 5 warm-up steps); the DualSPHysics cases run to
+    /// T = 2.5 of Martin & Moyce instead (time to solution).
     #[arg(long, default_value_t = 40)]
     pub steps: u64,
     /// Only cases whose name contains this.
@@ -38,31 +40,74 @@ pub struct Record {
     pub particle_steps_per_s: f64,
     pub wall_s_per_sim_s: f64,
     pub stage_share: BTreeMap<String, f64>,
+    /// Simulated time covered [s].
+    pub simulated_s: f64,
+    /// Largest |Z − Z_MM|/Z_MM for T ≤ 2.5 (time-to-solution cases only).
+    pub surge_front_max_error: Option<f64>,
 }
 
-/// (name, scene file, overrides)
-fn cases() -> Vec<(&'static str, &'static str, Vec<String>)> {
+/// How long a case runs.
+#[derive(Clone, Copy, Debug)]
+enum Length {
+    /// A fixed number of advection steps (throughput).
+    Steps,
+    /// To T = t·√(2g/a) = 2.5 of the Martin & Moyce column (a = 1 m): time to solution, with the
+    /// surge-front error against the table.
+    ToMartinMoyce,
+}
+
+/// Martin & Moyce's table, as the tests use it.
+const MM_TABLE: &str = include_str!("../../tests/data/mm1952_surge_front.csv");
+
+/// (name, scene file, overrides, length)
+fn cases() -> Vec<(&'static str, &'static str, Vec<String>, Length)> {
     vec![
-        ("dam_break_2d_100k", "scenes/dam_break_2d.ron", vec!["particle_spacing=0.0035".into()]),
-        ("spheric_3d_100k", "scenes/dam_break_obstacle_3d.ron", vec!["particle_spacing=0.02".into()]),
-        ("dambreak_val2d_dx0.01", "scenes/bench/dambreak_val2d.ron", vec!["particle_spacing=0.01".into()]),
-        ("dambreak_val2d_dx0.005", "scenes/bench/dambreak_val2d.ron", vec!["particle_spacing=0.005".into()]),
+        ("dam_break_2d_100k", "scenes/dam_break_2d.ron", vec!["particle_spacing=0.0028".into()], Length::Steps),
+        ("spheric_3d_100k", "scenes/dam_break_obstacle_3d.ron", vec!["particle_spacing=0.025".into()], Length::Steps),
+        ("dambreak_val2d_dx0.01", "scenes/bench/dambreak_val2d.ron", vec!["particle_spacing=0.01".into()], Length::ToMartinMoyce),
+        ("dambreak_val2d_dx0.005", "scenes/bench/dambreak_val2d.ron", vec!["particle_spacing=0.005".into()], Length::ToMartinMoyce),
     ]
 }
 
-fn measure<const D: usize>(name: &str, scene: SceneSpec, steps: u64, threads: Option<usize>) -> Record {
+fn measure<const D: usize>(name: &str, scene: SceneSpec, steps: u64, length: Length, threads: Option<usize>) -> Record {
     let mut app = headless_app(scene, threads);
     crate::sim::app::ready(&mut app);
-    for _ in 0..5 {
+    let warmup = match length {
+        Length::Steps => 5,
+        Length::ToMartinMoyce => 0,
+    };
+    for _ in 0..warmup {
         app.update();
     }
     let c0 = app.world().resource::<SimClock>().clone();
     let t0 = app.world().resource::<StageTimers>().clone();
     let start = Instant::now();
-    for _ in 0..steps {
-        app.update();
+    let t_scale = (2.0 * 9.81f64).sqrt();
+    match length {
+        Length::Steps => {
+            for _ in 0..steps {
+                app.update();
+            }
+        }
+        Length::ToMartinMoyce => {
+            app.world_mut().resource_mut::<SimClock>().end_time = 2.55 / t_scale;
+            while *app.world().resource::<crate::sim::SimStatus>() == crate::sim::SimStatus::Running {
+                app.update();
+            }
+        }
     }
     let wall = start.elapsed().as_secs_f64();
+    let surge_front_max_error = match length {
+        Length::Steps => None,
+        Length::ToMartinMoyce => {
+            let world = app.world_mut();
+            let mut q = world.query::<&crate::sim::probes::ProbeSeries>();
+            let front = q.iter(world).find(|s| s.columns == ["front_m"]).expect("the case has a surge-front probe");
+            let sim: Vec<(f64, f64)> = front.times.iter().zip(&front.rows).map(|(t, r)| (t * t_scale, r[0])).collect();
+            let table = surge_front_table(MM_TABLE);
+            Some(relative_errors(&sim, &table, 2.5).iter().map(|e| e.1.abs()).fold(0.0, f64::max))
+        }
+    };
     let world = app.world();
     let c1 = world.resource::<SimClock>();
     let t1 = world.resource::<StageTimers>();
@@ -80,13 +125,18 @@ fn measure<const D: usize>(name: &str, scene: SceneSpec, steps: u64, threads: Op
         particle_steps_per_s: (c1.particle_steps - c0.particle_steps) as f64 / wall,
         wall_s_per_sim_s: wall / (c1.time - c0.time).max(1e-12),
         stage_share: diff.shares().into_iter().map(|(k, v)| (k.to_string(), v)).collect(),
+        simulated_s: c1.time - c0.time,
+        surge_front_max_error,
     }
 }
 
 pub fn bench(args: &BenchArgs) -> i32 {
     let mut records = Vec::new();
-    println!("{:<26} {:>3} {:>9} {:>7} {:>8} {:>12} {:>10} {:>6} {:>6}", "case", "dim", "particles", "substeps", "wall_s", "Mpart-step/s", "wall/sim", "sync%", "bin%");
-    for (name, file, overrides) in cases() {
+    println!(
+        "{:<24} {:>3} {:>9} {:>8} {:>8} {:>8} {:>12} {:>9} {:>6} {:>6} {:>9}",
+        "case", "dim", "particles", "substeps", "sim_s", "wall_s", "Mpart-step/s", "wall/sim", "sync%", "bin%", "MM_err%"
+    );
+    for (name, file, overrides, length) in cases() {
         if args.case.as_deref().is_some_and(|c| !name.contains(c)) {
             continue;
         }
@@ -97,22 +147,26 @@ pub fn bench(args: &BenchArgs) -> i32 {
                 return 2;
             }
         };
-        scene.end_time = 1e9;
+        if let Length::Steps = length {
+            scene.end_time = 1e9;
+        }
         let r = match scene.dimension {
-            2 => measure::<2>(name, scene, args.steps, args.threads),
-            _ => measure::<3>(name, scene, args.steps, args.threads),
+            2 => measure::<2>(name, scene, args.steps, length, args.threads),
+            _ => measure::<3>(name, scene, args.steps, length, args.threads),
         };
         println!(
-            "{:<26} {:>3} {:>9} {:>7} {:>8.2} {:>12.2} {:>10.1} {:>6.1} {:>6.1}",
+            "{:<24} {:>3} {:>9} {:>8} {:>8.4} {:>8.2} {:>12.2} {:>9.1} {:>6.1} {:>6.1} {:>9}",
             r.case,
             r.dim,
             r.particles,
             r.steps,
+            r.simulated_s,
             r.wall_s,
             r.particle_steps_per_s / 1e6,
             r.wall_s_per_sim_s,
             100.0 * r.stage_share["sync"],
-            100.0 * r.stage_share["bin"]
+            100.0 * r.stage_share["bin"],
+            r.surge_front_max_error.map(|e| format!("{:.1}", 100.0 * e)).unwrap_or_else(|| "-".into())
         );
         records.push(r);
     }

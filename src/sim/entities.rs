@@ -45,6 +45,14 @@ pub struct SolidPose {
     pub velocity: [f32; 3],
 }
 
+/// An obstacle's shape as the scene gives it (scene coordinates; `SolidPose` moves it).
+#[derive(Component, Clone, Debug)]
+pub struct Shape(pub crate::scene::ShapeSpec);
+
+/// An obstacle's prescribed motion.
+#[derive(Component, Clone, Debug)]
+pub struct Motion(pub crate::scene::MotionSpec);
+
 /// Particle entities by particle id.
 #[derive(Resource, Clone, Debug, Default)]
 pub struct ParticleEntities(pub Vec<Entity>);
@@ -72,9 +80,11 @@ pub fn spawn_entities<const D: usize>(world: &mut World) {
             })
             .collect();
         by_id.sort_by_key(|x| x.0);
-        let probes = world.resource::<super::plugin::ActiveScene>().0.probes.clone();
-        (solids, by_id, probes)
+        let scene = &world.resource::<super::plugin::ActiveScene>().0;
+        (solids, by_id, (scene.probes.clone(), scene.obstacles.clone()))
     };
+    let (probes, obstacles) = probes;
+    let mut obstacles = obstacles.into_iter();
     let solid_entities: Vec<Entity> = solids
         .into_iter()
         .enumerate()
@@ -82,8 +92,8 @@ pub fn spawn_entities<const D: usize>(world: &mut World) {
             let mut e = world.spawn((Solid { index: k as u16, name }, SolidPose { offset: [0.0; 3], velocity }));
             if tank {
                 e.insert(Tank);
-            } else {
-                e.insert(Obstacle);
+            } else if let Some(o) = obstacles.next() {
+                e.insert((Obstacle, Shape(o.shape), Motion(o.motion)));
             }
             e.id()
         })
