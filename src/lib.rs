@@ -5,10 +5,10 @@
 //! - [`scene`]: the RON scene format.
 //! - [`sim`]: the bevy ECS layer (`SphPlugin`, effects, entities, probes).
 
+pub mod cli;
 pub mod core;
 pub mod geometry;
+pub mod output;
+pub mod reference;
 pub mod scene;
 pub mod sim;
-pub mod output;
-pub mod cli;
-pub mod reference;

@@ -14,23 +14,43 @@ use sluice::sim::probes::{Probe, ProbeSeries};
 #[test]
 fn surge_front_follows_martin_and_moyce() {
     let scene = common::scene("bench/dambreak_val2d.ron", &["particle_spacing=0.025"]);
-    let a = 1.0;
-    let t_scale = (2.0 * 9.81 / a as f64).sqrt();
+    let a: f64 = 1.0;
+    let t_scale = (2.0 * 9.81 / a).sqrt();
     let mut app = common::run(scene, Some(2.6 / t_scale), |_| {});
     let world = app.world_mut();
     let mut q = world.query::<(&Probe, &ProbeSeries)>();
-    let (_, series) = q.iter(world).find(|(p, _)| p.spec.name() == "front").expect("front probe");
-    let sim: Vec<(f64, f64)> = series.times.iter().zip(&series.rows).map(|(t, r)| (t * t_scale, r[0] / a)).collect();
+    let (_, series) = q
+        .iter(world)
+        .find(|(p, _)| p.spec.name() == "front")
+        .expect("front probe");
+    let sim: Vec<(f64, f64)> = series
+        .times
+        .iter()
+        .zip(&series.rows)
+        .map(|(t, r)| (t * t_scale, r[0] / a))
+        .collect();
     let table = surge_front_table(include_str!("data/mm1952_surge_front.csv"));
     let errors = relative_errors(&sim, &table, 2.5);
-    assert!(errors.len() >= 9, "compared at {} table times", errors.len());
+    assert!(
+        errors.len() >= 9,
+        "compared at {} table times",
+        errors.len()
+    );
     for (t, e) in &errors {
         println!("T = {t:.2}: Z error {:+.1}%", 100.0 * e);
     }
     let worst = errors.iter().map(|e| e.1.abs()).fold(0.0, f64::max);
-    let late = errors.iter().filter(|e| e.0 >= 2.0).map(|e| e.1.abs()).fold(0.0, f64::max);
+    let late = errors
+        .iter()
+        .filter(|e| e.0 >= 2.0)
+        .map(|e| e.1.abs())
+        .fold(0.0, f64::max);
     let lag = errors.iter().map(|e| -e.1).fold(f64::MIN, f64::max);
-    println!("max |Z error| for T <= 2.5: {:.1}%, for 2 <= T <= 2.5: {:.1}%", 100.0 * worst, 100.0 * late);
+    println!(
+        "max |Z error| for T <= 2.5: {:.1}%, for 2 <= T <= 2.5: {:.1}%",
+        100.0 * worst,
+        100.0 * late
+    );
     assert!(worst < 0.17, "max Z error {worst}");
     assert!(late < 0.10, "late Z error {late}");
     assert!(lag < 0.03, "front lags the experiment by {lag}");

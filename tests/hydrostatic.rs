@@ -10,13 +10,16 @@ use sluice::sim::probes::{Probe, ProbeSeries};
 #[test]
 fn still_water_keeps_hydrostatic_pressure_and_stays_at_rest() {
     let scene = common::scene("hydrostatic_2d.ron", &[]);
-    let (rho0, g, depth_h) = (1000.0, 9.81, 0.5);
+    let (rho0, g, depth_h): (f64, f64, f64) = (1000.0, 9.81, 0.5);
     let mut app = common::run(scene, Some(1.0), |_| {});
     let world = app.world_mut();
     let vmax = max_speed(&world.resource::<SphState<2>>().particles) as f64;
-    let limit = 0.01 * (g * depth_h as f64).sqrt();
+    let limit = 0.01 * (g * depth_h).sqrt();
     println!("max speed after 1 s: {vmax:.5} m/s (limit {limit:.5})");
-    assert!(vmax < limit, "max speed {vmax} exceeds 1% of sqrt(gH) = {limit}");
+    assert!(
+        vmax < limit,
+        "max speed {vmax} exceeds 1% of sqrt(gH) = {limit}"
+    );
     let mut q = world.query::<(&Probe, &ProbeSeries)>();
     let mut checked = 0;
     for (probe, series) in q.iter(world) {
@@ -24,7 +27,10 @@ fn still_water_keeps_hydrostatic_pressure_and_stays_at_rest() {
             let p = *series.rows.last().unwrap().first().unwrap();
             let d = 0.25;
             let exact = rho0 * g * d;
-            println!("mid-depth pressure {p:.1} Pa vs rho0 g d = {exact:.1} Pa ({:+.2}%)", 100.0 * (p - exact) / exact);
+            println!(
+                "mid-depth pressure {p:.1} Pa vs rho0 g d = {exact:.1} Pa ({:+.2}%)",
+                100.0 * (p - exact) / exact
+            );
             assert!(((p - exact) / exact).abs() < 0.02);
             assert!((*series.times.last().unwrap() - 1.0).abs() < 1e-9);
             checked += 1;

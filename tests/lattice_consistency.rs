@@ -20,12 +20,23 @@ fn lattice<const D: usize>(n: usize, jitter: f32) -> Particles<D> {
         let mut c = code;
         let mut x = Vect::<D>::ZERO;
         for k in 0..D {
-            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
             let r = ((seed >> 33) as f32 / (1u64 << 31) as f32) - 0.5;
             x[k] = (c % n) as f32 * DX + jitter * DX * r;
             c /= n;
         }
-        p.push(Kind::Fluid, x, Vect::ZERO, 1000.0, 0.0, 10.0, 0.0, 1000.0 * DX.powi(D as i32));
+        p.push(
+            Kind::Fluid,
+            x,
+            Vect::ZERO,
+            1000.0,
+            0.0,
+            10.0,
+            0.0,
+            1000.0 * DX.powi(D as i32),
+        );
     }
     p
 }
@@ -39,7 +50,9 @@ fn lists<const D: usize>(p: &mut Particles<D>, k: &Kernel) -> NeighbourList<D> {
 
 /// Whether particle i is at least one support away from the lattice's faces.
 fn interior<const D: usize>(p: &Particles<D>, i: usize, n: usize, k: &Kernel) -> bool {
-    (0..D).all(|a| p.pos[i][a] > k.support() + DX && p.pos[i][a] < (n - 1) as f32 * DX - k.support() - DX)
+    (0..D).all(|a| {
+        p.pos[i][a] > k.support() + DX && p.pos[i][a] < (n - 1) as f32 * DX - k.support() - DX
+    })
 }
 
 fn check_consistency<const D: usize>(kind: KernelKind, tol_w: f32, tol_m: f32) {
@@ -61,12 +74,22 @@ fn check_consistency<const D: usize>(kind: KernelKind, tol_w: f32, tol_m: f32) {
             sum_grad += pair.e * (vol * pair.dw);
             m += pair.e.outer(pair.e) * (vol * pair.r * pair.dw);
         }
-        assert!((sum_w - 1.0).abs() < tol_w, "{kind:?} {D}D: Σ V W = {sum_w}");
-        assert!(sum_grad.norm() * k.h < 1e-4, "{kind:?} {D}D: Σ V ∇W = {sum_grad:?}");
+        assert!(
+            (sum_w - 1.0).abs() < tol_w,
+            "{kind:?} {D}D: Σ V W = {sum_w}"
+        );
+        assert!(
+            sum_grad.norm() * k.h < 1e-4,
+            "{kind:?} {D}D: Σ V ∇W = {sum_grad:?}"
+        );
         for a in 0..D {
             for b in 0..D {
                 let want = if a == b { 1.0 } else { 0.0 };
-                assert!((m.0[a][b] - want).abs() < tol_m, "{kind:?} {D}D: M[{a}][{b}] = {}", m.0[a][b]);
+                assert!(
+                    (m.0[a][b] - want).abs() < tol_m,
+                    "{kind:?} {D}D: M[{a}][{b}] = {}",
+                    m.0[a][b]
+                );
             }
         }
         checked += 1;
@@ -101,11 +124,15 @@ fn check_correction<const D: usize>(jitter: f32) {
         let mut grad = Vect::<D>::ZERO;
         for pair in list.of(i) {
             let j = pair.j as usize;
-            grad += p.correction[i].mul_vec(pair.e * pair.dw) * (p.volume(j) * (f(p.pos[j]) - f(p.pos[i])));
+            grad += p.correction[i].mul_vec(pair.e * pair.dw)
+                * (p.volume(j) * (f(p.pos[j]) - f(p.pos[i])));
         }
         worst = worst.max((grad - a).norm() / a.norm());
     }
-    assert!(worst < 1e-4, "{D}D, jitter {jitter}: corrected gradient relative error {worst}");
+    assert!(
+        worst < 1e-4,
+        "{D}D, jitter {jitter}: corrected gradient relative error {worst}"
+    );
 }
 
 #[test]

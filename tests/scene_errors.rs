@@ -43,7 +43,10 @@ fn syntax_errors_name_file_line_and_column() {
         other => panic!("expected a syntax error, got {other:?}"),
     }
     // A wrong type and an unknown field are also located.
-    for bad in [GOOD.replace("dimension: 2", "dimension: \"two\""), GOOD.replace("end_time: 0.1", "end_time: 0.1, colour: 3")] {
+    for bad in [
+        GOOD.replace("dimension: 2", "dimension: \"two\""),
+        GOOD.replace("end_time: 0.1", "end_time: 0.1, colour: 3"),
+    ] {
         let e = parse_scene(&bad, Path::new("case.ron"), &[]).unwrap_err();
         assert!(matches!(e, SceneError::Syntax { .. }), "{e}");
         assert!(e.to_string().starts_with("case.ron:"), "{e}");
@@ -61,28 +64,71 @@ fn bad_values_name_the_field_and_the_reason() {
         (&["particle_spacing=0"], "particle_spacing", "positive"),
         (&["particle_spacing=-0.01"], "particle_spacing", "positive"),
         (&["dimension=4"], "dimension", "1, 2 or 3"),
-        (&["fluid_blocks.0.max=[1.5, 0.4]"], "fluid_blocks[0]", "outside the tank"),
-        (&["fluid_blocks.0.max=[0.65, 0.4]"], "fluid_blocks[0]", "overlaps obstacle 0"),
-        (&["fluid_blocks.0.max=[0.005, 0.4]"], "fluid_blocks[0]", "no particle"),
-        (&["fluid.viscosity=0"], "fluid.viscosity", "Viscosity effect needs"),
+        (
+            &["fluid_blocks.0.max=[1.5, 0.4]"],
+            "fluid_blocks[0]",
+            "outside the tank",
+        ),
+        (
+            &["fluid_blocks.0.max=[0.65, 0.4]"],
+            "fluid_blocks[0]",
+            "overlaps obstacle 0",
+        ),
+        (
+            &["fluid_blocks.0.max=[0.005, 0.4]"],
+            "fluid_blocks[0]",
+            "no particle",
+        ),
+        (
+            &["fluid.viscosity=0"],
+            "fluid.viscosity",
+            "Viscosity effect needs",
+        ),
         (&["gravity=[0, 0]"], "gravity", "non-zero"),
         (&["gravity=[0, -9.81, 0]"], "gravity", "2 components"),
-        (&["effects=[\"EnergyEquation\"]", "fluid.sound_speed=20"], "effects", "IdealGas"),
-        (&["fluid.eos={\"IdealGas\":{\"gamma\":1.4}}"], "effects", "EnergyEquation"),
-        (&["obstacles.0.motion={\"Velocity\":[1,0]}"], "effects", "ObstacleMotion"),
+        (
+            &["effects=[\"EnergyEquation\"]", "fluid.sound_speed=20"],
+            "effects",
+            "IdealGas",
+        ),
+        (
+            &["fluid.eos={\"IdealGas\":{\"gamma\":1.4}}"],
+            "effects",
+            "EnergyEquation",
+        ),
+        (
+            &["obstacles.0.motion={\"Velocity\":[1,0]}"],
+            "effects",
+            "ObstacleMotion",
+        ),
         (&["end_time=0"], "end_time", "positive"),
         (&["cfl.acoustic=1.5"], "cfl", "above 1"),
         (&["smoothing_ratio=10"], "smoothing_ratio", "outside"),
-        (&["obstacles.0.shape={\"Box\":{\"min\":[2,0],\"max\":[3,0.1]}}"], "obstacles[0].shape", "outside the tank"),
-        (&["probes.0.Pressure.at=[1.0]"], "probes[0].at", "2 components"),
-        (&["particle_spacing=0.00001"], "particle_spacing", "exceeds the limit"),
+        (
+            &["obstacles.0.shape={\"Box\":{\"min\":[2,0],\"max\":[3,0.1]}}"],
+            "obstacles[0].shape",
+            "outside the tank",
+        ),
+        (
+            &["probes.0.Pressure.at=[1.0]"],
+            "probes[0].at",
+            "2 components",
+        ),
+        (
+            &["particle_spacing=0.00001"],
+            "particle_spacing",
+            "exceeds the limit",
+        ),
         (&["fluid_blocks=[]"], "fluid_blocks", "at least one"),
     ];
     assert!(cases.len() >= 10);
     for (overrides, field, why) in cases {
         let (f, reason) = invalid(GOOD, overrides);
         assert_eq!(&f, field, "{overrides:?}: {reason}");
-        assert!(reason.contains(why), "{overrides:?}: reason `{reason}` should mention `{why}`");
+        assert!(
+            reason.contains(why),
+            "{overrides:?}: reason `{reason}` should mention `{why}`"
+        );
     }
 }
 
@@ -101,12 +147,24 @@ fn the_cli_writes_nothing_for_a_bad_scene() {
     std::fs::write(&scene, GOOD.replace("density: 1000.0", "density: -5.0")).unwrap();
     let out = dir.join("out");
     let run = std::process::Command::new(env!("CARGO_BIN_EXE_sluice"))
-        .args(["run", scene.to_str().unwrap(), "--headless", "--out", out.to_str().unwrap()])
+        .args([
+            "run",
+            scene.to_str().unwrap(),
+            "--headless",
+            "--out",
+            out.to_str().unwrap(),
+        ])
         .output()
         .unwrap();
     let stderr = String::from_utf8_lossy(&run.stderr);
     assert_eq!(run.status.code(), Some(2), "{stderr}");
-    assert!(stderr.contains("fluid.density") && stderr.contains(scene.to_str().unwrap()), "{stderr}");
-    assert!(!out.exists(), "an output directory was created for a bad scene");
+    assert!(
+        stderr.contains("fluid.density") && stderr.contains(scene.to_str().unwrap()),
+        "{stderr}"
+    );
+    assert!(
+        !out.exists(),
+        "an output directory was created for a bad scene"
+    );
     let _ = std::fs::remove_file(&scene);
 }

@@ -62,14 +62,40 @@ const MM_TABLE: &str = include_str!("../../tests/data/mm1952_surge_front.csv");
 /// (name, scene file, overrides, length)
 fn cases() -> Vec<(&'static str, &'static str, Vec<String>, Length)> {
     vec![
-        ("dam_break_2d_100k", "scenes/dam_break_2d.ron", vec!["particle_spacing=0.0028".into()], Length::Steps),
-        ("spheric_3d_100k", "scenes/dam_break_obstacle_3d.ron", vec!["particle_spacing=0.025".into()], Length::Steps),
-        ("dambreak_val2d_dx0.01", "scenes/bench/dambreak_val2d.ron", vec!["particle_spacing=0.01".into()], Length::ToMartinMoyce),
-        ("dambreak_val2d_dx0.005", "scenes/bench/dambreak_val2d.ron", vec!["particle_spacing=0.005".into()], Length::ToMartinMoyce),
+        (
+            "dam_break_2d_100k",
+            "scenes/dam_break_2d.ron",
+            vec!["particle_spacing=0.0028".into()],
+            Length::Steps,
+        ),
+        (
+            "spheric_3d_100k",
+            "scenes/dam_break_obstacle_3d.ron",
+            vec!["particle_spacing=0.025".into()],
+            Length::Steps,
+        ),
+        (
+            "dambreak_val2d_dx0.01",
+            "scenes/bench/dambreak_val2d.ron",
+            vec!["particle_spacing=0.01".into()],
+            Length::ToMartinMoyce,
+        ),
+        (
+            "dambreak_val2d_dx0.005",
+            "scenes/bench/dambreak_val2d.ron",
+            vec!["particle_spacing=0.005".into()],
+            Length::ToMartinMoyce,
+        ),
     ]
 }
 
-fn measure<const D: usize>(name: &str, scene: SceneSpec, steps: u64, length: Length, threads: Option<usize>) -> Record {
+fn measure<const D: usize>(
+    name: &str,
+    scene: SceneSpec,
+    steps: u64,
+    length: Length,
+    threads: Option<usize>,
+) -> Record {
     let mut app = headless_app(scene, threads);
     crate::sim::app::ready(&mut app);
     let warmup = match length {
@@ -91,7 +117,8 @@ fn measure<const D: usize>(name: &str, scene: SceneSpec, steps: u64, length: Len
         }
         Length::ToMartinMoyce => {
             app.world_mut().resource_mut::<SimClock>().end_time = 2.55 / t_scale;
-            while *app.world().resource::<crate::sim::SimStatus>() == crate::sim::SimStatus::Running {
+            while *app.world().resource::<crate::sim::SimStatus>() == crate::sim::SimStatus::Running
+            {
                 app.update();
             }
         }
@@ -102,10 +129,23 @@ fn measure<const D: usize>(name: &str, scene: SceneSpec, steps: u64, length: Len
         Length::ToMartinMoyce => {
             let world = app.world_mut();
             let mut q = world.query::<&crate::sim::probes::ProbeSeries>();
-            let front = q.iter(world).find(|s| s.columns == ["front_m"]).expect("the case has a surge-front probe");
-            let sim: Vec<(f64, f64)> = front.times.iter().zip(&front.rows).map(|(t, r)| (t * t_scale, r[0])).collect();
+            let front = q
+                .iter(world)
+                .find(|s| s.columns == ["front_m"])
+                .expect("the case has a surge-front probe");
+            let sim: Vec<(f64, f64)> = front
+                .times
+                .iter()
+                .zip(&front.rows)
+                .map(|(t, r)| (t * t_scale, r[0]))
+                .collect();
             let table = surge_front_table(MM_TABLE);
-            Some(relative_errors(&sim, &table, 2.5).iter().map(|e| e.1.abs()).fold(0.0, f64::max))
+            Some(
+                relative_errors(&sim, &table, 2.5)
+                    .iter()
+                    .map(|e| e.1.abs())
+                    .fold(0.0, f64::max),
+            )
         }
     };
     let world = app.world();
@@ -124,7 +164,11 @@ fn measure<const D: usize>(name: &str, scene: SceneSpec, steps: u64, length: Len
         wall_s: wall,
         particle_steps_per_s: (c1.particle_steps - c0.particle_steps) as f64 / wall,
         wall_s_per_sim_s: wall / (c1.time - c0.time).max(1e-12),
-        stage_share: diff.shares().into_iter().map(|(k, v)| (k.to_string(), v)).collect(),
+        stage_share: diff
+            .shares()
+            .into_iter()
+            .map(|(k, v)| (k.to_string(), v))
+            .collect(),
         simulated_s: c1.time - c0.time,
         surge_front_max_error,
     }
@@ -134,7 +178,17 @@ pub fn bench(args: &BenchArgs) -> i32 {
     let mut records = Vec::new();
     println!(
         "{:<24} {:>3} {:>9} {:>8} {:>8} {:>8} {:>12} {:>9} {:>6} {:>6} {:>9}",
-        "case", "dim", "particles", "substeps", "sim_s", "wall_s", "Mpart-step/s", "wall/sim", "sync%", "bin%", "MM_err%"
+        "case",
+        "dim",
+        "particles",
+        "substeps",
+        "sim_s",
+        "wall_s",
+        "Mpart-step/s",
+        "wall/sim",
+        "sync%",
+        "bin%",
+        "MM_err%"
     );
     for (name, file, overrides, length) in cases() {
         if args.case.as_deref().is_some_and(|c| !name.contains(c)) {
@@ -166,7 +220,9 @@ pub fn bench(args: &BenchArgs) -> i32 {
             r.wall_s_per_sim_s,
             100.0 * r.stage_share["sync"],
             100.0 * r.stage_share["bin"],
-            r.surge_front_max_error.map(|e| format!("{:.1}", 100.0 * e)).unwrap_or_else(|| "-".into())
+            r.surge_front_max_error
+                .map(|e| format!("{:.1}", 100.0 * e))
+                .unwrap_or_else(|| "-".into())
         );
         records.push(r);
     }

@@ -7,7 +7,11 @@ use clap::{Parser, Subcommand};
 use std::path::PathBuf;
 
 #[derive(Parser, Debug)]
-#[command(name = "sluice", version, about = "Riemann-SPH sandbox for free-surface flow")]
+#[command(
+    name = "sluice",
+    version,
+    about = "Riemann-SPH sandbox for free-surface flow"
+)]
 pub struct Cli {
     #[command(subcommand)]
     pub command: Option<Command>,

@@ -54,9 +54,14 @@ pub fn run(args: &RunArgs) -> i32 {
         scene.output.format = f;
     }
     if !args.headless && cfg!(feature = "gui") {
-        eprintln!("note: the window front end is not part of this build yet; running headless (pass --headless to silence this)");
+        eprintln!(
+            "note: the window front end is not part of this build yet; running headless (pass --headless to silence this)"
+        );
     }
-    let out = args.out.clone().unwrap_or_else(|| super::default_out_dir(&args.scene));
+    let out = args
+        .out
+        .clone()
+        .unwrap_or_else(|| super::default_out_dir(&args.scene));
     if let Err(msg) = prepare_out_dir(&out, args.force) {
         eprintln!("error: {msg}");
         return 2;
@@ -71,18 +76,27 @@ pub fn run(args: &RunArgs) -> i32 {
 /// Refuses to mix results: an existing, non-empty directory needs --force, which then removes the
 /// files a previous run wrote there (frames, index, probes, summary) and nothing else.
 fn prepare_out_dir(out: &Path, force: bool) -> Result<(), String> {
-    if out.exists() && std::fs::read_dir(out).map(|mut d| d.next().is_some()).unwrap_or(false) {
+    if out.exists()
+        && std::fs::read_dir(out)
+            .map(|mut d| d.next().is_some())
+            .unwrap_or(false)
+    {
         if !force {
-            return Err(format!("{} already holds results; pass --force to overwrite or choose --out", out.display()));
+            return Err(format!(
+                "{} already holds results; pass --force to overwrite or choose --out",
+                out.display()
+            ));
         }
-        let entries = std::fs::read_dir(out).map_err(|e| format!("cannot read {}: {e}", out.display()))?;
+        let entries =
+            std::fs::read_dir(out).map_err(|e| format!("cannot read {}: {e}", out.display()))?;
         for entry in entries.flatten() {
             let name = entry.file_name().to_string_lossy().into_owned();
             let ours = (name.starts_with("frame_") || name.starts_with("probe_"))
                 || name == "particles.pvd"
                 || name == "summary.json";
             if ours {
-                std::fs::remove_file(entry.path()).map_err(|e| format!("cannot remove {name}: {e}"))?;
+                std::fs::remove_file(entry.path())
+                    .map_err(|e| format!("cannot remove {name}: {e}"))?;
             }
         }
     }
@@ -107,15 +121,28 @@ fn progress_bar(quiet: bool, end: f64) -> Option<ProgressBar> {
 }
 
 fn run_dim<const D: usize>(scene: SceneSpec, out: &Path, args: &RunArgs) -> i32 {
-    let end = args.until.map(|u| u.min(scene.end_time)).unwrap_or(scene.end_time);
+    let end = args
+        .until
+        .map(|u| u.min(scene.end_time))
+        .unwrap_or(scene.end_time);
     let name = scene.name.clone();
     let format = scene.output.format;
     let mut app = headless_app(scene, args.threads);
-    app.add_plugins(ExportPlugin::<D> { dir: out.to_owned(), format });
+    app.add_plugins(ExportPlugin::<D> {
+        dir: out.to_owned(),
+        format,
+    });
     crate::sim::app::ready(&mut app);
-    let n = app.world().resource::<crate::sim::SphState<D>>().particles.len();
+    let n = app
+        .world()
+        .resource::<crate::sim::SphState<D>>()
+        .particles
+        .len();
     if !args.quiet {
-        eprintln!("sluice: {name}: {n} particles, to t = {end} s, writing {}", out.display());
+        eprintln!(
+            "sluice: {name}: {n} particles, to t = {end} s, writing {}",
+            out.display()
+        );
     }
     let bar = progress_bar(args.quiet, end);
     let tty = std::io::stderr().is_terminal();

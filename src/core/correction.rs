@@ -14,7 +14,11 @@ const LAMBDA_TRUSTED: f32 = 0.9;
 
 /// The moment matrix M_i = Σ_j V_j (r_j − r_i) ⊗ ∇_i W_ij.
 #[inline]
-pub fn moment_matrix<const D: usize>(parts: &Particles<D>, list: &NeighbourList<D>, i: usize) -> Mat<D> {
+pub fn moment_matrix<const D: usize>(
+    parts: &Particles<D>,
+    list: &NeighbourList<D>,
+    i: usize,
+) -> Mat<D> {
     let mut m = Mat::ZERO;
     for pair in list.of(i) {
         let j = pair.j as usize;
@@ -29,7 +33,8 @@ pub fn moment_matrix<const D: usize>(parts: &Particles<D>, list: &NeighbourList<
 #[inline]
 pub fn blended_inverse<const D: usize>(m: &Mat<D>) -> Mat<D> {
     let det = m.determinant();
-    if !(det > 0.0) {
+    // Also catches NaN: a non-positive or undefined determinant has no trusted inverse.
+    if det.is_nan() || det <= 0.0 {
         return Mat::IDENTITY;
     }
     let lambda = det.powf(1.0 / D as f32);
@@ -46,9 +51,16 @@ pub fn update_correction<const D: usize>(parts: &mut Particles<D>, list: &Neighb
     let mut out = std::mem::take(&mut parts.correction);
     {
         let parts = &*parts;
-        out.par_iter_mut().enumerate().with_min_len(256).for_each(|(i, b)| {
-            *b = if parts.kind[i].is_fluid() { blended_inverse(&moment_matrix(parts, list, i)) } else { Mat::IDENTITY };
-        });
+        out.par_iter_mut()
+            .enumerate()
+            .with_min_len(256)
+            .for_each(|(i, b)| {
+                *b = if parts.kind[i].is_fluid() {
+                    blended_inverse(&moment_matrix(parts, list, i))
+                } else {
+                    Mat::IDENTITY
+                };
+            });
     }
     parts.correction = out;
     list.pair_count() as u64

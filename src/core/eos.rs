@@ -40,7 +40,9 @@ impl Eos {
     pub fn sound_speed(&self, rho: f32, p: f32) -> f32 {
         match self.law {
             EquationOfState::Linear => self.c0,
-            EquationOfState::Tait { gamma } => self.c0 * (rho / self.rho0).powf(0.5 * (gamma - 1.0)),
+            EquationOfState::Tait { gamma } => {
+                self.c0 * (rho / self.rho0).powf(0.5 * (gamma - 1.0))
+            }
             EquationOfState::IdealGas { gamma } => (gamma * p.max(0.0) / rho).sqrt(),
         }
     }
@@ -76,14 +78,25 @@ mod tests {
 
     #[test]
     fn liquids_invert_and_gas_sound_speed_is_textbook() {
-        for law in [EquationOfState::Linear, EquationOfState::Tait { gamma: 7.0 }] {
-            let eos = Eos { law, rho0: 1000.0, c0: 28.0 };
+        for law in [
+            EquationOfState::Linear,
+            EquationOfState::Tait { gamma: 7.0 },
+        ] {
+            let eos = Eos {
+                law,
+                rho0: 1000.0,
+                c0: 28.0,
+            };
             assert_eq!(eos.pressure(1000.0, 0.0), 0.0);
             let rho = eos.density_for_pressure(3924.0);
             assert!((eos.pressure(rho, 0.0) - 3924.0).abs() < 0.5, "{law:?}");
             assert!((eos.sound_speed(1000.0, 0.0) - 28.0).abs() < 1e-4);
         }
-        let gas = Eos { law: EquationOfState::IdealGas { gamma: 1.4 }, rho0: 1.0, c0: 0.0 };
+        let gas = Eos {
+            law: EquationOfState::IdealGas { gamma: 1.4 },
+            rho0: 1.0,
+            c0: 0.0,
+        };
         let e = gas.energy_for_state(1.0, 1.0);
         assert!((e - 2.5).abs() < 1e-6);
         assert!((gas.pressure(1.0, e) - 1.0).abs() < 1e-6);

@@ -34,7 +34,12 @@ pub struct CellGrid<const D: usize> {
 
 impl<const D: usize> Default for CellGrid<D> {
     fn default() -> Self {
-        Self { origin: Vect::ZERO, cell_size: 1.0, dims: [1; D], cell_start: vec![0, 0] }
+        Self {
+            origin: Vect::ZERO,
+            cell_size: 1.0,
+            dims: [1; D],
+            cell_start: vec![0, 0],
+        }
     }
 }
 
@@ -73,9 +78,17 @@ impl<const D: usize> CellGrid<D> {
         for k in 0..D {
             dims[k] = (((hi[k] - lo[k]) / cell_size).floor() as usize + 1).max(1);
         }
-        let mut grid = Self { origin: lo, cell_size, dims, cell_start: Vec::new() };
+        let mut grid = Self {
+            origin: lo,
+            cell_size,
+            dims,
+            cell_start: Vec::new(),
+        };
         let ncells: usize = dims.iter().product();
-        let cell_of: Vec<u32> = pos.par_iter().map(|&p| grid.linear(&grid.coords(p)) as u32).collect();
+        let cell_of: Vec<u32> = pos
+            .par_iter()
+            .map(|&p| grid.linear(&grid.coords(p)) as u32)
+            .collect();
         let mut count = vec![0u32; ncells + 1];
         for &c in &cell_of {
             count[c as usize + 1] += 1;
@@ -206,21 +219,30 @@ pub fn build_neighbours<const D: usize>(
             }
         });
     }
-    list.chunks.resize_with(n.div_ceil(CHUNK), ListChunk::default);
-    list.chunks.par_iter_mut().enumerate().for_each(|(c, chunk)| {
-        chunk.start.clear();
-        chunk.pairs.clear();
-        chunk.start.push(0);
-        for i in c * CHUNK..((c + 1) * CHUNK).min(n) {
-            if particles.kind[i].is_fluid() {
-                scan(pos, grid, support2, i, |j, d, r2| {
-                    let r = r2.sqrt();
-                    chunk.pairs.push(Pair { j: j as u32, r, dw: -kernel.derivative(r), e: d / r });
-                });
+    list.chunks
+        .resize_with(n.div_ceil(CHUNK), ListChunk::default);
+    list.chunks
+        .par_iter_mut()
+        .enumerate()
+        .for_each(|(c, chunk)| {
+            chunk.start.clear();
+            chunk.pairs.clear();
+            chunk.start.push(0);
+            for i in c * CHUNK..((c + 1) * CHUNK).min(n) {
+                if particles.kind[i].is_fluid() {
+                    scan(pos, grid, support2, i, |j, d, r2| {
+                        let r = r2.sqrt();
+                        chunk.pairs.push(Pair {
+                            j: j as u32,
+                            r,
+                            dw: -kernel.derivative(r),
+                            e: d / r,
+                        });
+                    });
+                }
+                chunk.start.push(chunk.pairs.len() as u32);
             }
-            chunk.start.push(chunk.pairs.len() as u32);
-        }
-    });
+        });
 }
 
 #[cfg(test)]
@@ -233,7 +255,9 @@ mod tests {
     use std::collections::BTreeSet;
 
     fn lcg(seed: &mut u64) -> f32 {
-        *seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        *seed = seed
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
         ((*seed >> 33) as f32) / (1u64 << 31) as f32
     }
 
@@ -252,7 +276,11 @@ mod tests {
                     x[k] = (x[k] / support).round() * support;
                 }
             }
-            let kind = if n % 5 == 0 { Kind::Boundary(0) } else { Kind::Fluid };
+            let kind = if n % 5 == 0 {
+                Kind::Boundary(0)
+            } else {
+                Kind::Fluid
+            };
             p.push(kind, x, Vect::ZERO, 1.0, 0.0, 1.0, 0.0, 1.0);
         }
         let grid = sort_by_cell(&mut p, support);
@@ -281,7 +309,11 @@ mod tests {
         assert!(!brute.is_empty());
         assert_eq!(found, brute, "{D}D grid search differs from brute force");
         // Sorted order: cell index never decreases along the arrays.
-        let cells: Vec<usize> = p.pos.iter().map(|&x| grid.linear(&grid.coords(x))).collect();
+        let cells: Vec<usize> = p
+            .pos
+            .iter()
+            .map(|&x| grid.linear(&grid.coords(x)))
+            .collect();
         assert!(cells.windows(2).all(|w| w[0] <= w[1]));
     }
 

@@ -12,7 +12,11 @@ use super::vector::Vect;
 use rayon::prelude::*;
 
 /// Advection step: Δt_adv = CFL_adv·h / max(U_ref, max|v|), and the viscous limit when viscous.
-pub fn advection_dt<const D: usize>(parts: &Particles<D>, scheme: &Scheme<D>, viscous: bool) -> f32 {
+pub fn advection_dt<const D: usize>(
+    parts: &Particles<D>,
+    scheme: &Scheme<D>,
+    viscous: bool,
+) -> f32 {
     let vmax = max_speed(parts);
     let mut dt = scheme.cfl.advection * scheme.h() / vmax.max(scheme.reference_velocity).max(1e-12);
     if viscous && scheme.viscosity > 0.0 {
@@ -45,49 +49,79 @@ pub fn max_speed<const D: usize>(parts: &Particles<D>) -> f32 {
 
 /// Density update ρ += dt·dρ/dt (fluid only): the half steps around the velocity kick.
 pub fn kick_density<const D: usize>(parts: &mut Particles<D>, dt: f32) {
-    let Particles { rho, drho, kind, .. } = parts;
-    rho.par_iter_mut().zip(drho.par_iter()).zip(kind.par_iter()).with_min_len(1024).for_each(|((r, d), k)| {
-        if k.is_fluid() {
-            *r += d * dt;
-        }
-    });
+    let Particles {
+        rho, drho, kind, ..
+    } = parts;
+    rho.par_iter_mut()
+        .zip(drho.par_iter())
+        .zip(kind.par_iter())
+        .with_min_len(1024)
+        .for_each(|((r, d), k)| {
+            if k.is_fluid() {
+                *r += d * dt;
+            }
+        });
 }
 
 /// Velocity (and internal energy) update: v += dt(a + a_prior), e += dt·de/dt, fluid only.
 pub fn kick_velocity<const D: usize>(parts: &mut Particles<D>, dt: f32) {
-    let Particles { vel, e, acc, de, acc_prior, kind, .. } = parts;
-    vel.par_iter_mut().zip(e.par_iter_mut()).enumerate().with_min_len(1024).for_each(|(i, (v, en))| {
-        if kind[i].is_fluid() {
-            *v += (acc[i] + acc_prior[i]) * dt;
-            *en += de[i] * dt;
-        }
-    });
+    let Particles {
+        vel,
+        e,
+        acc,
+        de,
+        acc_prior,
+        kind,
+        ..
+    } = parts;
+    vel.par_iter_mut()
+        .zip(e.par_iter_mut())
+        .enumerate()
+        .with_min_len(1024)
+        .for_each(|(i, (v, en))| {
+            if kind[i].is_fluid() {
+                *v += (acc[i] + acc_prior[i]) * dt;
+                *en += de[i] * dt;
+            }
+        });
 }
 
 /// Drift: x += dt·v for every particle (boundary particles carry their solid's velocity).
 pub fn drift<const D: usize>(parts: &mut Particles<D>, dt: f32) {
     let Particles { pos, vel, .. } = parts;
-    pos.par_iter_mut().zip(vel.par_iter()).with_min_len(1024).for_each(|(x, v)| *x += *v * dt);
+    pos.par_iter_mut()
+        .zip(vel.par_iter())
+        .with_min_len(1024)
+        .for_each(|(x, v)| *x += *v * dt);
 }
 
 /// Adds a uniform body force (gravity) to the pressure acceleration of fluid particles.
 pub fn add_body_force<const D: usize>(parts: &mut Particles<D>, g: Vect<D>) {
     let Particles { acc, kind, .. } = parts;
-    acc.par_iter_mut().zip(kind.par_iter()).with_min_len(1024).for_each(|(a, k)| {
-        if k.is_fluid() {
-            *a += g;
-        }
-    });
+    acc.par_iter_mut()
+        .zip(kind.par_iter())
+        .with_min_len(1024)
+        .for_each(|(a, k)| {
+            if k.is_fluid() {
+                *a += g;
+            }
+        });
 }
 
 /// p and c from ρ (and e) through the equation of state, fluid only.
 pub fn update_pressure<const D: usize>(parts: &mut Particles<D>, scheme: &Scheme<D>) {
     let eos = scheme.eos;
-    let Particles { rho, e, p, c, kind, .. } = parts;
-    p.par_iter_mut().zip(c.par_iter_mut()).enumerate().with_min_len(1024).for_each(|(i, (p, c))| {
-        if kind[i].is_fluid() {
-            *p = eos.pressure(rho[i], e[i]);
-            *c = eos.sound_speed(rho[i], *p);
-        }
-    });
+    let Particles {
+        rho, e, p, c, kind, ..
+    } = parts;
+    p.par_iter_mut()
+        .zip(c.par_iter_mut())
+        .enumerate()
+        .with_min_len(1024)
+        .for_each(|(i, (p, c))| {
+            if kind[i].is_fluid() {
+                *p = eos.pressure(rho[i], e[i]);
+                *c = eos.sound_speed(rho[i], *p);
+            }
+        });
 }

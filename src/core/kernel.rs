@@ -39,7 +39,13 @@ impl Kernel {
             (KernelKind::WendlandC2, 3) => 21.0 / (16.0 * PI * hd),
             _ => panic!("kernel dimension must be 1, 2 or 3, got {dim}"),
         };
-        Self { kind, h, inv_h: 1.0 / h, alpha, one_d: dim == 1 }
+        Self {
+            kind,
+            h,
+            inv_h: 1.0 / h,
+            alpha,
+            one_d: dim == 1,
+        }
     }
 
     /// Support radius (the kernel is zero beyond it).
@@ -144,11 +150,15 @@ mod tests {
                 for i in 1..40 {
                     let r = k.support() * i as f32 / 40.0;
                     let eps = 1e-6;
-                    let fd = (k.value(r + eps) as f64 - k.value(r - eps) as f64) / (2.0 * eps as f64);
+                    let fd =
+                        (k.value(r + eps) as f64 - k.value(r - eps) as f64) / (2.0 * eps as f64);
                     let dw = k.derivative(r) as f64;
                     assert!(dw <= 0.0);
                     let scale = k.derivative(0.5 * k.h).abs() as f64;
-                    assert!((fd - dw).abs() < 2e-3 * scale, "{kind:?} {dim}D r={r}: fd {fd} vs {dw}");
+                    assert!(
+                        (fd - dw).abs() < 2e-3 * scale,
+                        "{kind:?} {dim}D r={r}: fd {fd} vs {dw}"
+                    );
                 }
                 assert_eq!(k.value(k.support() * 1.0001), 0.0);
             }

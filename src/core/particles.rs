@@ -56,7 +56,17 @@ impl<const D: usize> Particles<D> {
 
     /// Appends one particle; rates start at zero, correction at identity.
     #[allow(clippy::too_many_arguments)]
-    pub fn push(&mut self, kind: Kind, pos: Vect<D>, vel: Vect<D>, rho: f32, p: f32, c: f32, e: f32, mass: f32) {
+    pub fn push(
+        &mut self,
+        kind: Kind,
+        pos: Vect<D>,
+        vel: Vect<D>,
+        rho: f32,
+        p: f32,
+        c: f32,
+        e: f32,
+        mass: f32,
+    ) {
         self.id.push(self.pos.len() as u32);
         self.pos.push(pos);
         self.vel.push(vel);

@@ -50,21 +50,40 @@ pub fn peers<const D: usize>(parts: &Particles<D>) -> Vec<Peer<D>> {
 /// Solves the pair problem of fluid particle `me` with neighbour `pair` (mirrored if a wall);
 /// returns the interface state, v_i − v*, and V_j.
 #[inline(always)]
-fn solve_pair<const D: usize>(peers: &[Peer<D>], scheme: &Scheme<D>, me: &Peer<D>, pair: &Pair<D>) -> (Interface, Vect<D>, f32) {
+fn solve_pair<const D: usize>(
+    peers: &[Peer<D>],
+    scheme: &Scheme<D>,
+    me: &Peer<D>,
+    pair: &Pair<D>,
+) -> (Interface, Vect<D>, f32) {
     let other = &peers[pair.j as usize];
     let (v_j, p_j, rho_j, c_j) = if other.owner == FLUID {
         (other.vel, other.p, other.rho, other.c)
     } else {
-        let a_w = scheme.solids.get(other.owner as usize).map(|s| s.acceleration).unwrap_or(Vect::ZERO);
+        let a_w = scheme
+            .solids
+            .get(other.owner as usize)
+            .map(|s| s.acceleration)
+            .unwrap_or(Vect::ZERO);
         let lift = (scheme.gravity - a_w).dot(pair.e) * pair.r;
         let p_w = match scheme.riemann.wall_pressure {
-            WallPressure::Clamped => me.p + me.rho * lift.max(0.0),
+            WallPressure::Clamped => me.p.max(0.0) + me.rho * lift.max(0.0),
             WallPressure::Extrapolated => (me.p + me.rho * lift).max(0.0),
         };
         (other.vel * 2.0 - me.vel, p_w, me.rho, me.c)
     };
-    let left = SideState { rho: me.rho, p: me.p, c: me.c, u: me.vel.dot(pair.e) };
-    let right = SideState { rho: rho_j, p: p_j, c: c_j, u: v_j.dot(pair.e) };
+    let left = SideState {
+        rho: me.rho,
+        p: me.p,
+        c: me.c,
+        u: me.vel.dot(pair.e),
+    };
+    let right = SideState {
+        rho: rho_j,
+        p: p_j,
+        c: c_j,
+        u: v_j.dot(pair.e),
+    };
     let star = scheme.riemann.solve(&left, &right);
     // v* = u* e + the mean tangential velocity, so v_i − v* = ½(v_i − v_j) + (½(U_L+U_R) − u*) e.
     let rel = (me.vel - v_j) * 0.5 + pair.e * (0.5 * (left.u + right.u) - star.u_star);
@@ -73,62 +92,89 @@ fn solve_pair<const D: usize>(peers: &[Peer<D>], scheme: &Scheme<D>, me: &Peer<D
 
 /// dv/dt = −(2/ρ_i) Σ_j V_j p* ∇_i W_ij (seed eq. 12) for every fluid particle, from the current
 /// pressures and velocities. Returns the number of pair evaluations.
-pub fn momentum_rates<const D: usize>(parts: &mut Particles<D>, list: &NeighbourList<D>, scheme: &Scheme<D>) -> u64 {
+pub fn momentum_rates<const D: usize>(
+    parts: &mut Particles<D>,
+    list: &NeighbourList<D>,
+    scheme: &Scheme<D>,
+) -> u64 {
     let peers = peers(parts);
-    parts.acc.par_iter_mut().enumerate().with_min_len(256).for_each(|(i, a)| {
-        let me = &peers[i];
-        if me.owner != FLUID {
-            *a = Vect::ZERO;
-            return;
-        }
-        let mut force = Vect::ZERO;
-        for pair in list.of(i) {
-            let (star, _, vol_j) = solve_pair(&peers, scheme, me, pair);
-            force += pair.e * (pair.dw * vol_j * star.p_star);
-        }
-        *a = force * (-2.0 / me.rho);
-    });
+    parts
+        .acc
+        .par_iter_mut()
+        .enumerate()
+        .with_min_len(256)
+        .for_each(|(i, a)| {
+            let me = &peers[i];
+            if me.owner != FLUID {
+                *a = Vect::ZERO;
+                return;
+            }
+            let mut force = Vect::ZERO;
+            for pair in list.of(i) {
+                let (star, _, vol_j) = solve_pair(&peers, scheme, me, pair);
+                force += pair.e * (pair.dw * vol_j * star.p_star);
+            }
+            *a = force * (-2.0 / me.rho);
+        });
     list.pair_count() as u64
 }
 
 /// dρ/dt = 2ρ_i Σ_j V_j (v_i − v*)·(B_i ∇_i W_ij) (seed eq. 11) for every fluid particle, from the
 /// current velocities and pressures. Returns the number of pair evaluations.
-pub fn continuity_rates<const D: usize>(parts: &mut Particles<D>, list: &NeighbourList<D>, scheme: &Scheme<D>) -> u64 {
+pub fn continuity_rates<const D: usize>(
+    parts: &mut Particles<D>,
+    list: &NeighbourList<D>,
+    scheme: &Scheme<D>,
+) -> u64 {
     let peers = peers(parts);
-    let Particles { drho, correction, .. } = parts;
-    drho.par_iter_mut().enumerate().with_min_len(256).for_each(|(i, dr)| {
-        let me = &peers[i];
-        if me.owner != FLUID {
-            *dr = 0.0;
-            return;
-        }
-        let b = correction[i];
-        let mut div = 0.0;
-        for pair in list.of(i) {
-            let (_, rel, vol_j) = solve_pair(&peers, scheme, me, pair);
-            div += vol_j * pair.dw * rel.dot(b.mul_vec(pair.e));
-        }
-        *dr = 2.0 * me.rho * div;
-    });
+    let Particles {
+        drho, correction, ..
+    } = parts;
+    drho.par_iter_mut()
+        .enumerate()
+        .with_min_len(256)
+        .for_each(|(i, dr)| {
+            let me = &peers[i];
+            if me.owner != FLUID {
+                *dr = 0.0;
+                return;
+            }
+            let b = correction[i];
+            let mut div = 0.0;
+            for pair in list.of(i) {
+                let (_, rel, vol_j) = solve_pair(&peers, scheme, me, pair);
+                div += vol_j * pair.dw * rel.dot(b.mul_vec(pair.e));
+            }
+            *dr = 2.0 * me.rho * div;
+        });
     list.pair_count() as u64
 }
 
 /// de/dt = (2/ρ_i) Σ_j V_j p* (v_i − v*)·∇_i W_ij: the work of the same interface states the
 /// momentum equation uses, so that Σ m (½v² + e) is conserved by the semi-discrete scheme.
-pub fn energy_rates<const D: usize>(parts: &mut Particles<D>, list: &NeighbourList<D>, scheme: &Scheme<D>) -> u64 {
+pub fn energy_rates<const D: usize>(
+    parts: &mut Particles<D>,
+    list: &NeighbourList<D>,
+    scheme: &Scheme<D>,
+) -> u64 {
     let peers = peers(parts);
-    parts.de.par_iter_mut().enumerate().with_min_len(256).for_each(|(i, out)| {
-        let me = &peers[i];
-        if me.owner != FLUID {
-            *out = 0.0;
-            return;
-        }
-        let mut sum = 0.0;
-        for pair in list.of(i) {
-            let (star, rel, vol_j) = solve_pair(&peers, scheme, me, pair);
-            sum += vol_j * star.p_star * pair.dw * rel.dot(pair.e);
-        }
-        *out = 2.0 / me.rho * sum;
-    });
+    parts
+        .de
+        .par_iter_mut()
+        .enumerate()
+        .with_min_len(256)
+        .for_each(|(i, out)| {
+            let me = &peers[i];
+            if me.owner != FLUID {
+                *out = 0.0;
+                return;
+            }
+            let mut sum = 0.0;
+            for pair in list.of(i) {
+                let (star, rel, vol_j) = solve_pair(&peers, scheme, me, pair);
+                sum += vol_j * star.p_star * pair.dw * rel.dot(pair.e);
+            }
+            *out = 2.0 / me.rho * sum;
+        });
     list.pair_count() as u64
 }

@@ -37,12 +37,12 @@ impl Default for Dissipation {
 /// How the pressure of a wall's mirrored state is extrapolated from fluid particle i.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
 pub enum WallPressure {
-    /// p_w = p_i + ρ_i·max(0, (g − a_w)·(r_w − r_i)) (Zhang et al. 2017, SPHinXsys): a wall
-    /// particle never has less pressure than the fluid it faces, so walls never pull. Beside a
-    /// vertical wall the particles above i are given p_i, which pushes still water down along it.
+    /// p_w = p_i⁺ + ρ_i·max(0, (g − a_w)·(r_w − r_i)) (Zhang et al. 2017, SPHinXsys), with
+    /// p_i⁺ = max(p_i, 0) on both sides of a wall pair: walls never pull. Beside a vertical wall
+    /// the wall particles above i get p_i, which pushes still water down along it.
     #[default]
     Clamped,
-    /// p_w = max(0, p_i + ρ_i·(g − a_w)·(r_w − r_i)): the hydrostatic extrapolation in every
+    /// p_w = max(0, p_i⁺ + ρ_i·(g − a_w)·(r_w − r_i)): the hydrostatic extrapolation in every
     /// direction, floored at zero; exact for water at rest beside vertical walls.
     Extrapolated,
 }
@@ -118,7 +118,11 @@ mod tests {
         let mut v = Vec::new();
         for impedance in [Impedance::MeanDensitySoundSpeed, Impedance::Roe] {
             for dissipation in [Dissipation::Full, Dissipation::LowDissipation { eta: 3.0 }] {
-                v.push(RiemannOptions { impedance, dissipation, wall_pressure: WallPressure::Clamped });
+                v.push(RiemannOptions {
+                    impedance,
+                    dissipation,
+                    wall_pressure: WallPressure::Clamped,
+                });
             }
         }
         v
@@ -136,7 +140,10 @@ mod tests {
 
     #[test]
     fn separating_pair_gets_no_limiter_dissipation() {
-        let o = RiemannOptions { dissipation: Dissipation::LowDissipation { eta: 3.0 }, ..Default::default() };
+        let o = RiemannOptions {
+            dissipation: Dissipation::LowDissipation { eta: 3.0 },
+            ..Default::default()
+        };
         // U_L < U_R: i moves away from j.
         let i = o.solve(&side(1000.0, 100.0, -0.5), &side(1000.0, 300.0, 0.5));
         assert_eq!(i.p_star, 200.0);
@@ -144,8 +151,15 @@ mod tests {
         let c = o.solve(&side(1000.0, 100.0, 0.5), &side(1000.0, 300.0, -0.5));
         assert!(c.p_star > 200.0);
         // Full dissipation lowers p* for a separating pair, as the acoustic solution does.
-        let full = RiemannOptions { dissipation: Dissipation::Full, ..o };
-        assert!(full.solve(&side(1000.0, 100.0, -0.5), &side(1000.0, 300.0, 0.5)).p_star < 200.0);
+        let full = RiemannOptions {
+            dissipation: Dissipation::Full,
+            ..o
+        };
+        assert!(
+            full.solve(&side(1000.0, 100.0, -0.5), &side(1000.0, 300.0, 0.5))
+                .p_star
+                < 200.0
+        );
     }
 
     #[test]

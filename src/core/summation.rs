@@ -30,26 +30,37 @@ pub fn lattice_sigma<const D: usize>(kernel: &Kernel, dx: f32) -> f32 {
 
 /// ρ_i ← max(Σ_j m_j W_ij / σ_lattice, ρ0) for liquids, Σ_j m_j W_ij / σ_lattice for gases
 /// (the caller refreshes p and c).
-pub fn reinitialise_density<const D: usize>(parts: &mut Particles<D>, list: &NeighbourList<D>, scheme: &Scheme<D>) -> u64 {
+pub fn reinitialise_density<const D: usize>(
+    parts: &mut Particles<D>,
+    list: &NeighbourList<D>,
+    scheme: &Scheme<D>,
+) -> u64 {
     let kernel = scheme.kernel;
     let w0 = kernel.value(0.0);
     let sigma = scheme.lattice_sigma;
     // A gas has no free surface and no reference density to clamp to.
-    let floor = if scheme.eos.is_gas() { 0.0 } else { scheme.eos.rho0 };
+    let floor = if scheme.eos.is_gas() {
+        0.0
+    } else {
+        scheme.eos.rho0
+    };
     let mut rho = std::mem::take(&mut parts.rho);
     {
         let parts_ref = &*parts;
         let mass = &parts_ref.mass;
-        rho.par_iter_mut().enumerate().with_min_len(256).for_each(|(i, r)| {
-            if !parts_ref.kind[i].is_fluid() {
-                return;
-            }
-            let mut sum = mass[i] * w0;
-            for pair in list.of(i) {
-                sum += mass[pair.j as usize] * kernel.value(pair.r);
-            }
-            *r = (sum / sigma).max(floor);
-        });
+        rho.par_iter_mut()
+            .enumerate()
+            .with_min_len(256)
+            .for_each(|(i, r)| {
+                if !parts_ref.kind[i].is_fluid() {
+                    return;
+                }
+                let mut sum = mass[i] * w0;
+                for pair in list.of(i) {
+                    sum += mass[pair.j as usize] * kernel.value(pair.r);
+                }
+                *r = (sum / sigma).max(floor);
+            });
     }
     parts.rho = rho;
     list.pair_count() as u64

@@ -3,6 +3,10 @@
 //! One type for every dimension keeps the scheme a single code path: the compiler unrolls the
 //! `[f32; D]` loops, so the 2D and 3D builds are as fast as hand-written `Vec2`/`Vec3` code.
 
+// Index loops over 0..D read as the maths they implement; the macro spells out `a = a op b`
+// for both the binary and the assigning operator.
+#![allow(clippy::needless_range_loop, clippy::assign_op_pattern)]
+
 use std::ops::{Add, AddAssign, Div, Index, IndexMut, Mul, MulAssign, Neg, Sub, SubAssign};
 
 /// A `D`-dimensional vector.
@@ -335,7 +339,11 @@ mod tests {
             for a in 0..D {
                 for b in 0..D {
                     let want = if a == b { 1.0 } else { 0.0 };
-                    assert!((p.0[a][b] - want).abs() < 1e-5, "D={D} ({a},{b}) = {}", p.0[a][b]);
+                    assert!(
+                        (p.0[a][b] - want).abs() < 1e-5,
+                        "D={D} ({a},{b}) = {}",
+                        p.0[a][b]
+                    );
                 }
             }
         }

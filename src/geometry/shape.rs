@@ -38,7 +38,10 @@ impl<const D: usize> SolidShape<D> {
     pub fn bounds(&self) -> (Vect<D>, Vect<D>) {
         match self {
             SolidShape::Box { min, max } => (*min, *max),
-            SolidShape::Ball { center, radius } => (*center - Vect::splat(*radius), *center + Vect::splat(*radius)),
+            SolidShape::Ball { center, radius } => (
+                *center - Vect::splat(*radius),
+                *center + Vect::splat(*radius),
+            ),
             SolidShape::Polygon { vertices } => {
                 let (mut lo, mut hi) = (Vect::splat(f32::MAX), Vect::splat(f32::MIN));
                 for v in vertices {
@@ -55,40 +58,62 @@ impl<const D: usize> SolidShape<D> {
     /// The same shape moved by `offset`.
     pub fn translated(&self, offset: Vect<D>) -> Self {
         match self {
-            SolidShape::Box { min, max } => SolidShape::Box { min: *min + offset, max: *max + offset },
-            SolidShape::Ball { center, radius } => SolidShape::Ball { center: *center + offset, radius: *radius },
+            SolidShape::Box { min, max } => SolidShape::Box {
+                min: *min + offset,
+                max: *max + offset,
+            },
+            SolidShape::Ball { center, radius } => SolidShape::Ball {
+                center: *center + offset,
+                radius: *radius,
+            },
             SolidShape::Polygon { vertices } => SolidShape::Polygon {
-                vertices: vertices.iter().map(|v| [v[0] + offset[0], v[1] + offset[1]]).collect(),
+                vertices: vertices
+                    .iter()
+                    .map(|v| [v[0] + offset[0], v[1] + offset[1]])
+                    .collect(),
             },
         }
     }
 
-    /// Lattice points of spacing `dx` inside the shape and within `thickness` of its surface:
-    /// enough layers of dummy particles to fill a fluid particle's kernel support.
+    /// Lattice points of spacing about `dx` inside the shape and within `thickness` of its
+    /// surface: enough layers of dummy particles to fill a fluid particle's kernel support.
+    ///
+    /// Along each axis the spacing is stretched to extent/round(extent/dx), so that the outermost
+    /// points of a box sit exactly half a spacing inside its faces and the particle surface is the
+    /// box's surface, whatever its size.
     pub fn boundary_lattice(&self, dx: f32, thickness: f32) -> Vec<Vect<D>> {
         let (lo, hi) = self.bounds();
         let mut counts = [0usize; D];
+        let mut step = [dx; D];
         for k in 0..D {
             counts[k] = ((hi[k] - lo[k]) / dx).round().max(1.0) as usize;
-        }
-        // Centre the lattice in the bounds, so a box a whole number of spacings wide is filled exactly.
-        let mut start = lo;
-        for k in 0..D {
-            start[k] = 0.5 * (lo[k] + hi[k]) - 0.5 * (counts[k] as f32 - 1.0) * dx;
+            step[k] = (hi[k] - lo[k]) / counts[k] as f32;
         }
         let mut out = Vec::new();
-        for_each_lattice_point(start, counts, dx, |p| {
+        let total: usize = counts.iter().product();
+        for code in 0..total {
+            let mut c = code;
+            let mut p = lo;
+            for k in 0..D {
+                p[k] += ((c % counts[k]) as f32 + 0.5) * step[k];
+                c /= counts[k];
+            }
             let d = self.signed_distance(p);
             if d < 0.0 && d >= -thickness {
                 out.push(p);
             }
-        });
+        }
         out
     }
 }
 
 /// Calls `f` on every point `start + k·dx` for k in the box `counts`.
-pub fn for_each_lattice_point<const D: usize>(start: Vect<D>, counts: [usize; D], dx: f32, mut f: impl FnMut(Vect<D>)) {
+pub fn for_each_lattice_point<const D: usize>(
+    start: Vect<D>,
+    counts: [usize; D],
+    dx: f32,
+    mut f: impl FnMut(Vect<D>),
+) {
     let total: usize = counts.iter().product();
     for code in 0..total {
         let mut c = code;
@@ -109,7 +134,8 @@ fn polygon_distance(v: &[[f32; 2]], p: [f32; 2]) -> f32 {
         let b = (a + 1) % n;
         let (ax, ay, bx, by) = (v[a][0], v[a][1], v[b][0], v[b][1]);
         let (ex, ey) = (bx - ax, by - ay);
-        let t = (((p[0] - ax) * ex + (p[1] - ay) * ey) / (ex * ex + ey * ey).max(1e-30)).clamp(0.0, 1.0);
+        let t = (((p[0] - ax) * ex + (p[1] - ay) * ey) / (ex * ex + ey * ey).max(1e-30))
+            .clamp(0.0, 1.0);
         let (dx, dy) = (p[0] - (ax + t * ex), p[1] - (ay + t * ey));
         dmin = dmin.min((dx * dx + dy * dy).sqrt());
         // Even–odd rule for the sign.
@@ -126,21 +152,34 @@ mod tests {
 
     #[test]
     fn signed_distances_have_the_right_sign_and_size() {
-        let b = SolidShape::<2>::Box { min: Vect([0.0, 0.0]), max: Vect([1.0, 2.0]) };
+        let b = SolidShape::<2>::Box {
+            min: Vect([0.0, 0.0]),
+            max: Vect([1.0, 2.0]),
+        };
         assert!((b.signed_distance(Vect([0.5, 1.0])) + 0.5).abs() < 1e-6);
         assert!((b.signed_distance(Vect([2.0, 1.0])) - 1.0).abs() < 1e-6);
-        let tri = SolidShape::<2>::Polygon { vertices: vec![[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]] };
+        let tri = SolidShape::<2>::Polygon {
+            vertices: vec![[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]],
+        };
         assert!(tri.signed_distance(Vect([0.2, 0.2])) < 0.0);
         assert!((tri.signed_distance(Vect([-0.5, 0.2])) - 0.5).abs() < 1e-6);
-        let s = SolidShape::<3>::Ball { center: Vect([0.0; 3]), radius: 1.0 };
+        let s = SolidShape::<3>::Ball {
+            center: Vect([0.0; 3]),
+            radius: 1.0,
+        };
         assert!((s.signed_distance(Vect([0.0, 0.0, 3.0])) - 2.0).abs() < 1e-6);
     }
 
     #[test]
     fn a_box_a_whole_number_of_spacings_wide_is_filled_on_its_lattice() {
-        let b = SolidShape::<2>::Box { min: Vect([0.0, 0.0]), max: Vect([0.1, 0.04]) };
+        let b = SolidShape::<2>::Box {
+            min: Vect([0.0, 0.0]),
+            max: Vect([0.1, 0.04]),
+        };
         let pts = b.boundary_lattice(0.01, 1.0);
         assert_eq!(pts.len(), 10 * 4);
-        assert!(pts.iter().all(|p| (p[0] / 0.01 - 0.5).fract().abs() < 1e-3 || (p[0] / 0.01 - 0.5).fract() > 0.999));
+        assert!(pts.iter().all(
+            |p| (p[0] / 0.01 - 0.5).fract().abs() < 1e-3 || (p[0] / 0.01 - 0.5).fract() > 0.999
+        ));
     }
 }

@@ -35,10 +35,13 @@ pub struct ExportPlugin<const D: usize> {
 
 impl<const D: usize> Plugin for ExportPlugin<D> {
     fn build(&self, app: &mut App) {
-        app.insert_resource(ExportSettings { dir: self.dir.clone(), format: self.format })
-            .init_resource::<ExportLog>()
-            .add_systems(PostStartup, write_frame::<D>)
-            .add_systems(FixedUpdate, write_frame::<D>.after(SphSystems::Writeback));
+        app.insert_resource(ExportSettings {
+            dir: self.dir.clone(),
+            format: self.format,
+        })
+        .init_resource::<ExportLog>()
+        .add_systems(PostStartup, write_frame::<D>)
+        .add_systems(FixedUpdate, write_frame::<D>.after(SphSystems::Writeback));
     }
 }
 
@@ -51,7 +54,10 @@ fn write_frame<const D: usize>(
     mut timers: ResMut<StageTimers>,
 ) {
     let interval = scene.0.output.interval;
-    if interval <= 0.0 || (clock.time + 1e-12 < log.next_frame && !clock.finished()) || log.error.is_some() {
+    if interval <= 0.0
+        || (clock.time + 1e-12 < log.next_frame && !clock.finished())
+        || log.error.is_some()
+    {
         return;
     }
     if clock.finished() && log.frames.last().is_some_and(|f| f.0 >= clock.time) {
@@ -62,18 +68,27 @@ fn write_frame<const D: usize>(
     let k = log.frames.len();
     let (name, bytes) = match settings.format {
         FrameFormat::Vtu => (format!("frame_{k:05}.vtu"), frames::vtu(&st.particles, gas)),
-        FrameFormat::Csv => (format!("frame_{k:05}.csv"), frames::csv(&st.particles, gas).into_bytes()),
+        FrameFormat::Csv => (
+            format!("frame_{k:05}.csv"),
+            frames::csv(&st.particles, gas).into_bytes(),
+        ),
     };
     let result = write_atomic(&settings.dir.join(&name), &bytes).and_then(|_| {
         log.frames.push((clock.time, name));
         if settings.format == FrameFormat::Vtu {
-            write_atomic(&settings.dir.join("particles.pvd"), frames::pvd(&log.frames).as_bytes())
+            write_atomic(
+                &settings.dir.join("particles.pvd"),
+                frames::pvd(&log.frames).as_bytes(),
+            )
         } else {
             Ok(())
         }
     });
     if let Err(e) = result {
-        log.error = Some(format!("cannot write frame into {}: {e}", settings.dir.display()));
+        log.error = Some(format!(
+            "cannot write frame into {}: {e}",
+            settings.dir.display()
+        ));
     }
     log.next_frame = (clock.time / interval).floor() * interval + interval;
     timers.add(Stage::Diagnostics, t0);
@@ -113,7 +128,9 @@ pub fn summary<const D: usize>(world: &World, wall_time_s: f64) -> Summary {
         .fold(0.0, f64::max);
     let energy = crate::sim::probes::energy(p, &st.scheme);
     let total: f64 = energy.iter().sum();
-    let drift = st.initial_energy.map(|e0| (total - e0) / e0.abs().max(1e-30));
+    let drift = st
+        .initial_energy
+        .map(|e0| (total - e0) / e0.abs().max(1e-30));
     Summary {
         scene: scene.name.clone(),
         status: match status {
@@ -131,15 +148,31 @@ pub fn summary<const D: usize>(world: &World, wall_time_s: f64) -> Summary {
         wall_time_s,
         particle_steps_per_s: clock.particle_steps as f64 / wall_time_s.max(1e-12),
         wall_s_per_sim_s: wall_time_s / clock.time.max(1e-12),
-        max_density_deviation: if st.scheme.eos.is_gas() { f64::NAN } else { max_dev },
+        max_density_deviation: if st.scheme.eos.is_gas() {
+            f64::NAN
+        } else {
+            max_dev
+        },
         energy_drift: drift,
-        stage_share: world.resource::<StageTimers>().shares().into_iter().map(|(k, v)| (k.to_string(), v)).collect(),
-        frames: world.get_resource::<ExportLog>().map(|l| l.frames.len()).unwrap_or(0),
+        stage_share: world
+            .resource::<StageTimers>()
+            .shares()
+            .into_iter()
+            .map(|(k, v)| (k.to_string(), v))
+            .collect(),
+        frames: world
+            .get_resource::<ExportLog>()
+            .map(|l| l.frames.len())
+            .unwrap_or(0),
     }
 }
 
 /// Writes the probe CSVs and `summary.json` into `dir`.
-pub fn write_final_outputs<const D: usize>(world: &mut World, dir: &std::path::Path, wall_time_s: f64) -> std::io::Result<Summary> {
+pub fn write_final_outputs<const D: usize>(
+    world: &mut World,
+    dir: &std::path::Path,
+    wall_time_s: f64,
+) -> std::io::Result<Summary> {
     let mut q = world.query::<(&Probe, &ProbeSeries)>();
     for (probe, series) in q.iter(world) {
         let mut s = format!("time_s,{}\n", series.columns.join(","));
@@ -150,7 +183,10 @@ pub fn write_final_outputs<const D: usize>(world: &mut World, dir: &std::path::P
             }
             s.push('\n');
         }
-        write_atomic(&dir.join(format!("probe_{}.csv", probe.spec.name())), s.as_bytes())?;
+        write_atomic(
+            &dir.join(format!("probe_{}.csv", probe.spec.name())),
+            s.as_bytes(),
+        )?;
     }
     let summary = summary::<D>(world, wall_time_s);
     let json = serde_json::to_string_pretty(&summary).expect("summary serialises");

@@ -50,13 +50,22 @@ pub fn vtu<const D: usize>(p: &Particles<D>, gas: bool) -> Vec<u8> {
     let mut blobs: Vec<Vec<u8>> = Vec::new();
     let mut offset = 0usize;
     let mut add = |xml: &mut String, name: &str, ty: &str, comps: usize, data: Vec<u8>| {
-        let _ = writeln!(xml, r#"<DataArray type="{ty}" Name="{name}" NumberOfComponents="{comps}" format="appended" offset="{offset}"/>"#);
+        let _ = writeln!(
+            xml,
+            r#"<DataArray type="{ty}" Name="{name}" NumberOfComponents="{comps}" format="appended" offset="{offset}"/>"#
+        );
         offset += 4 + data.len();
         blobs.push(data);
     };
     let _ = writeln!(xml, r#"<?xml version="1.0"?>"#);
-    let _ = writeln!(xml, r#"<VTKFile type="UnstructuredGrid" version="1.0" byte_order="LittleEndian" header_type="UInt32">"#);
-    let _ = writeln!(xml, "<UnstructuredGrid>\n<Piece NumberOfPoints=\"{n}\" NumberOfCells=\"{n}\">\n<PointData>");
+    let _ = writeln!(
+        xml,
+        r#"<VTKFile type="UnstructuredGrid" version="1.0" byte_order="LittleEndian" header_type="UInt32">"#
+    );
+    let _ = writeln!(
+        xml,
+        "<UnstructuredGrid>\n<Piece NumberOfPoints=\"{n}\" NumberOfCells=\"{n}\">\n<PointData>"
+    );
     for (name, ty, comps, data) in arrays {
         add(&mut xml, name, ty, comps, data);
     }
@@ -66,7 +75,10 @@ pub fn vtu<const D: usize>(p: &Particles<D>, gas: bool) -> Vec<u8> {
     add(&mut xml, "connectivity", "Int32", 1, connectivity);
     add(&mut xml, "offsets", "Int32", 1, offsets);
     add(&mut xml, "types", "UInt8", 1, types);
-    let _ = writeln!(xml, "</Cells>\n</Piece>\n</UnstructuredGrid>\n<AppendedData encoding=\"raw\">");
+    let _ = writeln!(
+        xml,
+        "</Cells>\n</Piece>\n</UnstructuredGrid>\n<AppendedData encoding=\"raw\">"
+    );
     let mut out = xml.into_bytes();
     out.push(b'_');
     for b in blobs {
@@ -79,9 +91,14 @@ pub fn vtu<const D: usize>(p: &Particles<D>, gas: bool) -> Vec<u8> {
 
 /// The `.pvd` collection indexing frames by simulated time.
 pub fn pvd(frames: &[(f64, String)]) -> String {
-    let mut s = String::from("<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n<Collection>\n");
+    let mut s = String::from(
+        "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n<Collection>\n",
+    );
     for (t, file) in frames {
-        let _ = writeln!(s, r#"<DataSet timestep="{t}" group="" part="0" file="{file}"/>"#);
+        let _ = writeln!(
+            s,
+            r#"<DataSet timestep="{t}" group="" part="0" file="{file}"/>"#
+        );
     }
     s.push_str("</Collection>\n</VTKFile>\n");
     s
@@ -97,7 +114,11 @@ pub fn csv<const D: usize>(p: &Particles<D>, gas: bool) -> String {
             Kind::Boundary(o) => format!("solid{o}"),
         };
         let (x, v) = (p.pos[i].to_xyz(), p.vel[i].to_xyz());
-        let _ = write!(s, "{kind},{},{},{},{},{},{},{},{},{}", p.id[i], x[0], x[1], x[2], v[0], v[1], v[2], p.rho[i], p.p[i]);
+        let _ = write!(
+            s,
+            "{kind},{},{},{},{},{},{},{},{},{}",
+            p.id[i], x[0], x[1], x[2], v[0], v[1], v[2], p.rho[i], p.p[i]
+        );
         if gas {
             let _ = write!(s, ",{}", p.e[i]);
         }

@@ -22,8 +22,14 @@ pub struct ExactRiemann {
 impl ExactRiemann {
     /// Solves the star region; panics only if the data create a vacuum (not the case for Sod).
     pub fn new(left: Primitive, right: Primitive, gamma: f64) -> Self {
-        let (cl, cr) = ((gamma * left.p / left.rho).sqrt(), (gamma * right.p / right.rho).sqrt());
-        assert!(2.0 / (gamma - 1.0) * (cl + cr) > right.u - left.u, "initial data generate a vacuum");
+        let (cl, cr) = (
+            (gamma * left.p / left.rho).sqrt(),
+            (gamma * right.p / right.rho).sqrt(),
+        );
+        assert!(
+            2.0 / (gamma - 1.0) * (cl + cr) > right.u - left.u,
+            "initial data generate a vacuum"
+        );
         let f = |p: f64, s: &Primitive, c: f64| -> (f64, f64) {
             if p > s.p {
                 let a = 2.0 / ((gamma + 1.0) * s.rho);
@@ -40,7 +46,9 @@ impl ExactRiemann {
         };
         // Two-rarefaction guess (Toro 4.46), then Newton.
         let z = (gamma - 1.0) / (2.0 * gamma);
-        let mut p = ((cl + cr - 0.5 * (gamma - 1.0) * (right.u - left.u)) / (cl / left.p.powf(z) + cr / right.p.powf(z))).powf(1.0 / z);
+        let mut p = ((cl + cr - 0.5 * (gamma - 1.0) * (right.u - left.u))
+            / (cl / left.p.powf(z) + cr / right.p.powf(z)))
+        .powf(1.0 / z);
         for _ in 0..100 {
             let (fl, dl) = f(p, &left, cl);
             let (fr, dr) = f(p, &right, cr);
@@ -55,7 +63,13 @@ impl ExactRiemann {
         let (fl, _) = f(p, &left, cl);
         let (fr, _) = f(p, &right, cr);
         let u = 0.5 * (left.u + right.u) + 0.5 * (fr - fl);
-        Self { left, right, gamma, p_star: p, u_star: u }
+        Self {
+            left,
+            right,
+            gamma,
+            p_star: p,
+            u_star: u,
+        }
     }
 
     /// The state at similarity coordinate s = (x − x0)/t.
@@ -66,12 +80,14 @@ impl ExactRiemann {
             // sign = −1 for the left wave, +1 for the right one.
             let c = (g * st.p / st.rho).sqrt();
             if ps > st.p {
-                let shock = st.u + sign * c * ((g + 1.0) / (2.0 * g) * ps / st.p + (g - 1.0) / (2.0 * g)).sqrt();
+                let shock = st.u
+                    + sign * c * ((g + 1.0) / (2.0 * g) * ps / st.p + (g - 1.0) / (2.0 * g)).sqrt();
                 if sign * (s - shock) > 0.0 {
                     *st
                 } else {
                     let r = ps / st.p;
-                    let rho = st.rho * (r + (g - 1.0) / (g + 1.0)) / ((g - 1.0) / (g + 1.0) * r + 1.0);
+                    let rho =
+                        st.rho * (r + (g - 1.0) / (g + 1.0)) / ((g - 1.0) / (g + 1.0) * r + 1.0);
                     Primitive { rho, u: us, p: ps }
                 }
             } else {
@@ -81,17 +97,29 @@ impl ExactRiemann {
                 if sign * (s - head) > 0.0 {
                     *st
                 } else if sign * (s - tail) < 0.0 {
-                    Primitive { rho: st.rho * (ps / st.p).powf(1.0 / g), u: us, p: ps }
+                    Primitive {
+                        rho: st.rho * (ps / st.p).powf(1.0 / g),
+                        u: us,
+                        p: ps,
+                    }
                 } else {
                     // Inside the fan.
                     let u = 2.0 / (g + 1.0) * (-sign * c + (g - 1.0) / 2.0 * st.u + s);
                     let base = 2.0 / (g + 1.0) - sign * (g - 1.0) / ((g + 1.0) * c) * (st.u - s);
                     let base = base.max(0.0);
-                    Primitive { rho: st.rho * base.powf(2.0 / (g - 1.0)), u, p: st.p * base.powf(2.0 * g / (g - 1.0)) }
+                    Primitive {
+                        rho: st.rho * base.powf(2.0 / (g - 1.0)),
+                        u,
+                        p: st.p * base.powf(2.0 * g / (g - 1.0)),
+                    }
                 }
             }
         };
-        if s <= us { side(&self.left, -1.0) } else { side(&self.right, 1.0) }
+        if s <= us {
+            side(&self.left, -1.0)
+        } else {
+            side(&self.right, 1.0)
+        }
     }
 }
 
@@ -101,7 +129,19 @@ mod tests {
 
     #[test]
     fn sod_star_state_matches_toro_table_4_3() {
-        let r = ExactRiemann::new(Primitive { rho: 1.0, u: 0.0, p: 1.0 }, Primitive { rho: 0.125, u: 0.0, p: 0.1 }, 1.4);
+        let r = ExactRiemann::new(
+            Primitive {
+                rho: 1.0,
+                u: 0.0,
+                p: 1.0,
+            },
+            Primitive {
+                rho: 0.125,
+                u: 0.0,
+                p: 0.1,
+            },
+            1.4,
+        );
         assert!((r.p_star - 0.30313).abs() < 1e-5, "p* = {}", r.p_star);
         assert!((r.u_star - 0.92745).abs() < 1e-5, "u* = {}", r.u_star);
         // Star densities either side of the contact.

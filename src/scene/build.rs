@@ -1,7 +1,7 @@
 //! Turns a validated scene into the core's particle arrays, scheme constants and solid table.
 
 use super::spec::*;
-use crate::core::eos::{EquationOfState, Eos};
+use crate::core::eos::{Eos, EquationOfState};
 use crate::core::kernel::Kernel;
 use crate::core::particles::{Kind, Particles};
 use crate::core::scheme::{Cfl, Scheme, SolidMotion};
@@ -14,7 +14,10 @@ use crate::geometry::shape::for_each_lattice_point;
 #[derive(Clone, Debug)]
 pub enum SolidGeometry<const D: usize> {
     /// The tank: fluid belongs inside `interior`.
-    Tank { interior: SolidShape<D>, open_top: bool },
+    Tank {
+        interior: SolidShape<D>,
+        open_top: bool,
+    },
     /// An obstacle: fluid belongs outside `shape`.
     Obstacle { shape: SolidShape<D> },
 }
@@ -31,7 +34,10 @@ impl<const D: usize> SolidInfo<D> {
     /// How far `p` has gone into the solid (positive = inside the wall material).
     pub fn penetration(&self, p: Vect<D>, offset: Vect<D>) -> f32 {
         match &self.geometry {
-            SolidGeometry::Tank { interior: SolidShape::Box { min, max }, open_top } => {
+            SolidGeometry::Tank {
+                interior: SolidShape::Box { min, max },
+                open_top,
+            } => {
                 let mut depth = 0.0f32;
                 for k in 0..D {
                     depth = depth.max(min[k] + offset[k] - p[k]);
@@ -66,30 +72,62 @@ pub fn derive(s: &SceneSpec) -> Derived {
     let dx = s.particle_spacing as f32;
     let h = (s.smoothing_ratio * s.particle_spacing) as f32;
     let vertical = d - 1;
-    let top = s.fluid_blocks.iter().map(|b| b.max[vertical]).fold(f64::MIN, f64::max);
-    let bottom = s.fluid_blocks.iter().map(|b| b.min[vertical]).fold(f64::MAX, f64::min);
+    let top = s
+        .fluid_blocks
+        .iter()
+        .map(|b| b.max[vertical])
+        .fold(f64::MIN, f64::max);
+    let bottom = s
+        .fluid_blocks
+        .iter()
+        .map(|b| b.min[vertical])
+        .fold(f64::MAX, f64::min);
     let fluid_height = (top - bottom) as f32;
-    let g = if s.effects.contains(&Effect::Gravity) { s.gravity.iter().map(|g| g * g).sum::<f64>().sqrt() as f32 } else { 0.0 };
+    let g = if s.effects.contains(&Effect::Gravity) {
+        s.gravity.iter().map(|g| g * g).sum::<f64>().sqrt() as f32
+    } else {
+        0.0
+    };
     let u_max = (2.0 * g * fluid_height).sqrt();
     let gas_c = match s.fluid.eos {
         EquationOfState::IdealGas { gamma } => s
             .fluid_blocks
             .iter()
-            .map(|b| (gamma as f64 * b.pressure.unwrap_or(0.0) / b.density.unwrap_or(1.0)).sqrt() as f32)
+            .map(|b| {
+                (gamma as f64 * b.pressure.unwrap_or(0.0) / b.density.unwrap_or(1.0)).sqrt() as f32
+            })
             .fold(0.0, f32::max),
         _ => 0.0,
     };
-    let c0 = s.fluid.sound_speed.map(|c| c as f32).unwrap_or(if gas_c > 0.0 { gas_c } else { 10.0 * u_max });
-    let reference_velocity = s.fluid.reference_velocity.map(|u| u as f32).unwrap_or(if gas_c > 0.0 {
-        gas_c
-    } else if u_max > 0.0 {
-        u_max
-    } else {
-        c0 / 10.0
-    });
+    let c0 = s
+        .fluid
+        .sound_speed
+        .map(|c| c as f32)
+        .unwrap_or(if gas_c > 0.0 { gas_c } else { 10.0 * u_max });
+    let reference_velocity =
+        s.fluid
+            .reference_velocity
+            .map(|u| u as f32)
+            .unwrap_or(if gas_c > 0.0 {
+                gas_c
+            } else if u_max > 0.0 {
+                u_max
+            } else {
+                c0 / 10.0
+            });
     let support = 2.0 * h;
-    let wall_layers = s.wall_layers.unwrap_or((support / dx - 1e-4).ceil() as usize);
-    Derived { dx, h, c0, reference_velocity, wall_layers, fluid_height, gravity_magnitude: g }
+    let wall_layers = s
+        .wall_layers
+        .unwrap_or((support / dx - 1e-4).ceil() as usize);
+    Derived {
+        dx,
+        h,
+        c0,
+        reference_velocity,
+        wall_layers,
+        fluid_height,
+        gravity_magnitude: g,
+    }
 }
 
 fn vect<const D: usize>(v: &[f64]) -> Vect<D> {
@@ -99,11 +137,20 @@ fn vect<const D: usize>(v: &[f64]) -> Vect<D> {
 /// The core shape of an obstacle spec.
 pub fn solid_shape<const D: usize>(shape: &ShapeSpec) -> SolidShape<D> {
     match shape {
-        ShapeSpec::Box { min, max } => SolidShape::Box { min: vect(min), max: vect(max) },
-        ShapeSpec::Sphere { center, radius } => SolidShape::Ball { center: vect(center), radius: *radius as f32 },
-        ShapeSpec::Polygon { vertices } => {
-            SolidShape::Polygon { vertices: vertices.iter().map(|v| [v[0] as f32, v[1] as f32]).collect() }
-        }
+        ShapeSpec::Box { min, max } => SolidShape::Box {
+            min: vect(min),
+            max: vect(max),
+        },
+        ShapeSpec::Sphere { center, radius } => SolidShape::Ball {
+            center: vect(center),
+            radius: *radius as f32,
+        },
+        ShapeSpec::Polygon { vertices } => SolidShape::Polygon {
+            vertices: vertices
+                .iter()
+                .map(|v| [v[0] as f32, v[1] as f32])
+                .collect(),
+        },
     }
 }
 
@@ -111,16 +158,38 @@ pub fn solid_shape<const D: usize>(shape: &ShapeSpec) -> SolidShape<D> {
 pub fn scheme<const D: usize>(s: &SceneSpec, solids: &[SolidInfo<D>]) -> Scheme<D> {
     let dr = derive(s);
     let kernel = Kernel::new(s.kernel, D, dr.h);
-    let gravity = if s.effects.contains(&Effect::Gravity) { vect(&s.gravity) } else { Vect::ZERO };
+    let gravity = if s.effects.contains(&Effect::Gravity) {
+        vect(&s.gravity)
+    } else {
+        Vect::ZERO
+    };
     Scheme {
         kernel,
-        eos: Eos { law: s.fluid.eos, rho0: s.fluid.density as f32, c0: dr.c0 },
+        eos: Eos {
+            law: s.fluid.eos,
+            rho0: s.fluid.density as f32,
+            c0: dr.c0,
+        },
         riemann: s.riemann,
         gravity,
-        viscosity: if s.effects.contains(&Effect::Viscosity) { s.fluid.viscosity as f32 } else { 0.0 },
-        cfl: Cfl { advection: s.cfl.advection as f32, acoustic: s.cfl.acoustic as f32, viscous: s.cfl.viscous as f32 },
+        viscosity: if s.effects.contains(&Effect::Viscosity) {
+            s.fluid.viscosity as f32
+        } else {
+            0.0
+        },
+        cfl: Cfl {
+            advection: s.cfl.advection as f32,
+            acoustic: s.cfl.acoustic as f32,
+            viscous: s.cfl.viscous as f32,
+        },
         reference_velocity: dr.reference_velocity,
-        solids: solids.iter().map(|so| SolidMotion { velocity: so.velocity, acceleration: Vect::ZERO }).collect(),
+        solids: solids
+            .iter()
+            .map(|so| SolidMotion {
+                velocity: so.velocity,
+                acceleration: Vect::ZERO,
+            })
+            .collect(),
         lattice_sigma: lattice_sigma::<D>(&kernel, dr.dx),
     }
 }
@@ -152,7 +221,11 @@ pub fn build_particles<const D: usize>(s: &SceneSpec) -> (Particles<D>, Vec<Soli
     let dx = dr.dx;
     let rho0 = s.fluid.density as f32;
     let cell_volume = dx.powi(D as i32);
-    let eos = Eos { law: s.fluid.eos, rho0, c0: dr.c0 };
+    let eos = Eos {
+        law: s.fluid.eos,
+        rho0,
+        c0: dr.c0,
+    };
     let mut parts = Particles::<D>::default();
     let mut solids = Vec::new();
 
@@ -177,7 +250,11 @@ pub fn build_particles<const D: usize>(s: &SceneSpec) -> (Particles<D>, Vec<Soli
             };
             let c = eos.sound_speed(rho, p);
             // Mass from the block's density: a liquid particle holds ρ0·dx^D whatever its compression.
-            let mass = if eos.is_gas() { rho * cell_volume } else { rho0 * cell_volume };
+            let mass = if eos.is_gas() {
+                rho * cell_volume
+            } else {
+                rho0 * cell_volume
+            };
             parts.push(Kind::Fluid, x, v, rho, p, c, e, mass);
         });
     }
@@ -186,8 +263,17 @@ pub fn build_particles<const D: usize>(s: &SceneSpec) -> (Particles<D>, Vec<Soli
     if let Some(t) = &s.tank {
         let owner = solids.len() as u16;
         let (lo, hi): (Vect<D>, Vect<D>) = (vect(&t.min), vect(&t.max));
-        let axes: Vec<Vec<(f32, bool)>> =
-            (0..D).map(|k| tank_axis(lo[k], hi[k], dx, dr.wall_layers, !(t.open_top && k == D - 1))).collect();
+        let axes: Vec<Vec<(f32, bool)>> = (0..D)
+            .map(|k| {
+                tank_axis(
+                    lo[k],
+                    hi[k],
+                    dx,
+                    dr.wall_layers,
+                    !(t.open_top && k == D - 1),
+                )
+            })
+            .collect();
         let mut counts = [0usize; D];
         for k in 0..D {
             counts[k] = axes[k].len();
@@ -204,12 +290,24 @@ pub fn build_particles<const D: usize>(s: &SceneSpec) -> (Particles<D>, Vec<Soli
                 in_wall |= wall;
             }
             if in_wall {
-                parts.push(Kind::Boundary(owner), x, Vect::ZERO, rho0, 0.0, dr.c0, 0.0, rho0 * cell_volume);
+                parts.push(
+                    Kind::Boundary(owner),
+                    x,
+                    Vect::ZERO,
+                    rho0,
+                    0.0,
+                    dr.c0,
+                    0.0,
+                    rho0 * cell_volume,
+                );
             }
         }
         solids.push(SolidInfo {
             name: "tank".into(),
-            geometry: SolidGeometry::Tank { interior: SolidShape::Box { min: lo, max: hi }, open_top: t.open_top },
+            geometry: SolidGeometry::Tank {
+                interior: SolidShape::Box { min: lo, max: hi },
+                open_top: t.open_top,
+            },
             velocity: Vect::ZERO,
         });
     }
@@ -222,10 +320,27 @@ pub fn build_particles<const D: usize>(s: &SceneSpec) -> (Particles<D>, Vec<Soli
             MotionSpec::Velocity(v) => vect(v),
         };
         for x in shape.boundary_lattice(dx, thickness) {
-            parts.push(Kind::Boundary(owner), x, velocity, rho0, 0.0, dr.c0, 0.0, rho0 * cell_volume);
+            parts.push(
+                Kind::Boundary(owner),
+                x,
+                velocity,
+                rho0,
+                0.0,
+                dr.c0,
+                0.0,
+                rho0 * cell_volume,
+            );
         }
-        let name = if o.name.is_empty() { format!("obstacle {k}") } else { o.name.clone() };
-        solids.push(SolidInfo { name, geometry: SolidGeometry::Obstacle { shape }, velocity });
+        let name = if o.name.is_empty() {
+            format!("obstacle {k}")
+        } else {
+            o.name.clone()
+        };
+        solids.push(SolidInfo {
+            name,
+            geometry: SolidGeometry::Obstacle { shape },
+            velocity,
+        });
     }
     (parts, solids)
 }

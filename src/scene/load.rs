@@ -10,11 +10,23 @@ use std::path::{Path, PathBuf};
 #[derive(Debug, thiserror::Error)]
 pub enum SceneError {
     #[error("cannot read scene {path}: {source}")]
-    Io { path: PathBuf, source: std::io::Error },
+    Io {
+        path: PathBuf,
+        source: std::io::Error,
+    },
     #[error("{path}:{line}:{col}: {message}")]
-    Syntax { path: PathBuf, line: usize, col: usize, message: String },
+    Syntax {
+        path: PathBuf,
+        line: usize,
+        col: usize,
+        message: String,
+    },
     #[error("{path}: `{field}`: {reason}")]
-    Invalid { path: PathBuf, field: String, reason: String },
+    Invalid {
+        path: PathBuf,
+        field: String,
+        reason: String,
+    },
     #[error("--set {assignment}: {reason}")]
     Override { assignment: String, reason: String },
 }
@@ -28,28 +40,41 @@ pub struct FieldError {
 
 impl FieldError {
     pub fn new(field: impl Into<String>, reason: impl Into<String>) -> Self {
-        Self { field: field.into(), reason: reason.into() }
+        Self {
+            field: field.into(),
+            reason: reason.into(),
+        }
     }
 }
 
 /// Loads, overrides and validates the scene at `path`.
 pub fn load_scene(path: &Path, overrides: &[String]) -> Result<SceneSpec, SceneError> {
-    let text = std::fs::read_to_string(path).map_err(|source| SceneError::Io { path: path.to_owned(), source })?;
+    let text = std::fs::read_to_string(path).map_err(|source| SceneError::Io {
+        path: path.to_owned(),
+        source,
+    })?;
     parse_scene(&text, path, overrides)
 }
 
 /// Parses scene text; `path` only labels errors.
 pub fn parse_scene(text: &str, path: &Path, overrides: &[String]) -> Result<SceneSpec, SceneError> {
-    let mut spec: SceneSpec = ron::Options::default().from_str(text).map_err(|e| SceneError::Syntax {
-        path: path.to_owned(),
-        line: e.span.start.line,
-        col: e.span.start.col,
-        message: e.code.to_string(),
-    })?;
+    let mut spec: SceneSpec =
+        ron::Options::default()
+            .from_str(text)
+            .map_err(|e| SceneError::Syntax {
+                path: path.to_owned(),
+                line: e.span.start.line,
+                col: e.span.start.col,
+                message: e.code.to_string(),
+            })?;
     for assignment in overrides {
         spec = apply_override(&spec, assignment)?;
     }
-    validate(&spec).map_err(|e| SceneError::Invalid { path: path.to_owned(), field: e.field, reason: e.reason })?;
+    validate(&spec).map_err(|e| SceneError::Invalid {
+        path: path.to_owned(),
+        field: e.field,
+        reason: e.reason,
+    })?;
     Ok(spec)
 }
 
@@ -57,25 +82,44 @@ pub fn parse_scene(text: &str, path: &Path, overrides: &[String]) -> Result<Scen
 /// `{"Tait":{"gamma":7}}`); anything that is not JSON is taken as a string, so enum names such as
 /// `kernel=WendlandC2` need no quotes.
 pub fn apply_override(spec: &SceneSpec, assignment: &str) -> Result<SceneSpec, SceneError> {
-    let err = |reason: String| SceneError::Override { assignment: assignment.to_owned(), reason };
-    let (key, raw) = assignment.split_once('=').ok_or_else(|| err("expected key=value".into()))?;
+    let err = |reason: String| SceneError::Override {
+        assignment: assignment.to_owned(),
+        reason,
+    };
+    let (key, raw) = assignment
+        .split_once('=')
+        .ok_or_else(|| err("expected key=value".into()))?;
     let mut tree = serde_json::to_value(spec).map_err(|e| err(e.to_string()))?;
     let mut node = &mut tree;
     for seg in key.trim().split('.') {
         node = match node {
             Value::Object(map) => {
                 let keys: Vec<String> = map.keys().cloned().collect();
-                map.get_mut(seg).ok_or_else(|| err(format!("no field `{seg}` here; fields are {}", keys.join(", "))))?
+                map.get_mut(seg).ok_or_else(|| {
+                    err(format!(
+                        "no field `{seg}` here; fields are {}",
+                        keys.join(", ")
+                    ))
+                })?
             }
             Value::Array(items) => {
                 let len = items.len();
-                let idx: usize = seg.parse().map_err(|_| err(format!("`{seg}` is not an index into a list")))?;
-                items.get_mut(idx).ok_or_else(|| err(format!("index {idx} out of range (list has {len})")))?
+                let idx: usize = seg
+                    .parse()
+                    .map_err(|_| err(format!("`{seg}` is not an index into a list")))?;
+                items
+                    .get_mut(idx)
+                    .ok_or_else(|| err(format!("index {idx} out of range (list has {len})")))?
             }
-            _ => return Err(err(format!("`{seg}`: the field before it has no sub-fields"))),
+            _ => {
+                return Err(err(format!(
+                    "`{seg}`: the field before it has no sub-fields"
+                )));
+            }
         };
     }
-    *node = serde_json::from_str(raw.trim()).unwrap_or_else(|_| Value::String(raw.trim().to_owned()));
+    *node =
+        serde_json::from_str(raw.trim()).unwrap_or_else(|_| Value::String(raw.trim().to_owned()));
     serde_json::from_value(tree).map_err(|e| err(format!("the scene no longer reads: {e}")))
 }
 

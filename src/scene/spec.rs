@@ -108,7 +108,11 @@ pub struct CflSpec {
 
 impl Default for CflSpec {
     fn default() -> Self {
-        Self { advection: 0.25, acoustic: 0.6, viscous: 0.125 }
+        Self {
+            advection: 0.25,
+            acoustic: 0.6,
+            viscous: 0.125,
+        }
     }
 }
 
@@ -158,12 +162,20 @@ pub struct ObstacleSpec {
 /// Shape of an obstacle.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub enum ShapeSpec {
-    Box { min: Vec<f64>, max: Vec<f64> },
+    Box {
+        min: Vec<f64>,
+        max: Vec<f64>,
+    },
     /// A circle in 2D, a sphere in 3D.
     #[serde(alias = "Circle")]
-    Sphere { center: Vec<f64>, radius: f64 },
+    Sphere {
+        center: Vec<f64>,
+        radius: f64,
+    },
     /// A simple polygon (2D), vertices in order.
-    Polygon { vertices: Vec<[f64; 2]> },
+    Polygon {
+        vertices: Vec<[f64; 2]>,
+    },
 }
 
 /// How an obstacle moves.
@@ -216,7 +228,11 @@ pub struct OutputSpec {
 
 impl Default for OutputSpec {
     fn default() -> Self {
-        Self { interval: 0.05, probe_interval: 0.0, format: FrameFormat::Vtu }
+        Self {
+            interval: 0.05,
+            probe_interval: 0.0,
+            format: FrameFormat::Vtu,
+        }
     }
 }
 

@@ -13,15 +13,31 @@ pub const BYTES_PER_PARTICLE: f64 = 2_000.0;
 type Check = Result<(), FieldError>;
 
 fn positive(field: &str, v: f64) -> Check {
-    if v.is_finite() && v > 0.0 { Ok(()) } else { Err(FieldError::new(field, format!("must be a positive number, got {v}"))) }
+    if v.is_finite() && v > 0.0 {
+        Ok(())
+    } else {
+        Err(FieldError::new(
+            field,
+            format!("must be a positive number, got {v}"),
+        ))
+    }
 }
 
 fn finite_vec(field: &str, v: &[f64], len: usize) -> Check {
     if v.len() != len {
-        return Err(FieldError::new(field, format!("needs {len} components (the scene's dimension), got {}", v.len())));
+        return Err(FieldError::new(
+            field,
+            format!(
+                "needs {len} components (the scene's dimension), got {}",
+                v.len()
+            ),
+        ));
     }
     if let Some(x) = v.iter().find(|x| !x.is_finite()) {
-        return Err(FieldError::new(field, format!("components must be finite, got {x}")));
+        return Err(FieldError::new(
+            field,
+            format!("components must be finite, got {x}"),
+        ));
     }
     Ok(())
 }
@@ -31,7 +47,10 @@ fn ordered_box(field: &str, min: &[f64], max: &[f64], dim: usize) -> Check {
     finite_vec(&format!("{field}.max"), max, dim)?;
     for k in 0..dim {
         if max[k] <= min[k] {
-            return Err(FieldError::new(format!("{field}.max"), format!("component {k} ({}) must exceed min ({})", max[k], min[k])));
+            return Err(FieldError::new(
+                format!("{field}.max"),
+                format!("component {k} ({}) must exceed min ({})", max[k], min[k]),
+            ));
         }
     }
     Ok(())
@@ -63,16 +82,28 @@ pub fn shape_bounds(shape: &ShapeSpec, dim: usize) -> (Vec<f64>, Vec<f64>) {
 pub fn validate(s: &SceneSpec) -> Check {
     let d = s.dimension;
     if !(1..=3).contains(&d) {
-        return Err(FieldError::new("dimension", format!("must be 1, 2 or 3, got {d}")));
+        return Err(FieldError::new(
+            "dimension",
+            format!("must be 1, 2 or 3, got {d}"),
+        ));
     }
     positive("particle_spacing", s.particle_spacing)?;
     positive("smoothing_ratio", s.smoothing_ratio)?;
     if !(0.9..=4.0).contains(&s.smoothing_ratio) {
-        return Err(FieldError::new("smoothing_ratio", format!("h/dx = {} is outside 0.9..4 (1.3 is usual)", s.smoothing_ratio)));
+        return Err(FieldError::new(
+            "smoothing_ratio",
+            format!(
+                "h/dx = {} is outside 0.9..4 (1.3 is usual)",
+                s.smoothing_ratio
+            ),
+        ));
     }
     positive("fluid.density", s.fluid.density)?;
     if !(s.fluid.viscosity.is_finite() && s.fluid.viscosity >= 0.0) {
-        return Err(FieldError::new("fluid.viscosity", format!("must be zero or positive, got {}", s.fluid.viscosity)));
+        return Err(FieldError::new(
+            "fluid.viscosity",
+            format!("must be zero or positive, got {}", s.fluid.viscosity),
+        ));
     }
     if let Some(c) = s.fluid.sound_speed {
         positive("fluid.sound_speed", c)?;
@@ -84,54 +115,94 @@ pub fn validate(s: &SceneSpec) -> Check {
     let gas = matches!(s.fluid.eos, EquationOfState::IdealGas { .. });
     match s.fluid.eos {
         EquationOfState::Tait { gamma } if !(gamma >= 1.0 && gamma.is_finite()) => {
-            return Err(FieldError::new("fluid.eos.Tait.gamma", format!("must be at least 1, got {gamma}")));
+            return Err(FieldError::new(
+                "fluid.eos.Tait.gamma",
+                format!("must be at least 1, got {gamma}"),
+            ));
         }
         EquationOfState::IdealGas { gamma } if !(gamma > 1.0 && gamma.is_finite()) => {
-            return Err(FieldError::new("fluid.eos.IdealGas.gamma", format!("must exceed 1, got {gamma}")));
+            return Err(FieldError::new(
+                "fluid.eos.IdealGas.gamma",
+                format!("must exceed 1, got {gamma}"),
+            ));
         }
         _ => {}
     }
     if gas && !has(Effect::EnergyEquation) {
-        return Err(FieldError::new("effects", "the IdealGas equation of state needs the EnergyEquation effect"));
+        return Err(FieldError::new(
+            "effects",
+            "the IdealGas equation of state needs the EnergyEquation effect",
+        ));
     }
     if !gas && has(Effect::EnergyEquation) {
-        return Err(FieldError::new("effects", "EnergyEquation is only meaningful with fluid.eos: IdealGas(..)"));
+        return Err(FieldError::new(
+            "effects",
+            "EnergyEquation is only meaningful with fluid.eos: IdealGas(..)",
+        ));
     }
     if has(Effect::Viscosity) && s.fluid.viscosity <= 0.0 {
-        return Err(FieldError::new("fluid.viscosity", "the Viscosity effect needs a positive viscosity"));
+        return Err(FieldError::new(
+            "fluid.viscosity",
+            "the Viscosity effect needs a positive viscosity",
+        ));
     }
     if has(Effect::Gravity) {
         finite_vec("gravity", &s.gravity, d)?;
         if s.gravity.iter().all(|g| *g == 0.0) {
-            return Err(FieldError::new("gravity", "the Gravity effect needs a non-zero gravity vector"));
+            return Err(FieldError::new(
+                "gravity",
+                "the Gravity effect needs a non-zero gravity vector",
+            ));
         }
     } else if !s.gravity.is_empty() {
         finite_vec("gravity", &s.gravity, d)?;
     }
     if !gas && !has(Effect::Gravity) && s.fluid.sound_speed.is_none() {
-        return Err(FieldError::new("fluid.sound_speed", "a liquid without Gravity needs an explicit sound speed"));
+        return Err(FieldError::new(
+            "fluid.sound_speed",
+            "a liquid without Gravity needs an explicit sound speed",
+        ));
     }
-    if let Dissipation::LowDissipation { eta } = s.riemann.dissipation {
-        if !(eta.is_finite() && eta > 0.0) {
-            return Err(FieldError::new("riemann.dissipation.LowDissipation.eta", format!("must be positive, got {eta}")));
+    if let Dissipation::LowDissipation { eta } = s.riemann.dissipation
+        && !(eta.is_finite() && eta > 0.0)
+    {
+        {
+            return Err(FieldError::new(
+                "riemann.dissipation.LowDissipation.eta",
+                format!("must be positive, got {eta}"),
+            ));
         }
     }
     positive("cfl.advection", s.cfl.advection)?;
     positive("cfl.acoustic", s.cfl.acoustic)?;
     positive("cfl.viscous", s.cfl.viscous)?;
     if s.cfl.advection > 1.0 || s.cfl.acoustic > 1.0 || s.cfl.viscous > 1.0 {
-        return Err(FieldError::new("cfl", "Courant numbers above 1 are unstable for this scheme"));
+        return Err(FieldError::new(
+            "cfl",
+            "Courant numbers above 1 are unstable for this scheme",
+        ));
     }
     positive("end_time", s.end_time)?;
     if !(s.output.interval.is_finite() && s.output.interval >= 0.0) {
-        return Err(FieldError::new("output.interval", format!("must be zero or positive, got {}", s.output.interval)));
+        return Err(FieldError::new(
+            "output.interval",
+            format!("must be zero or positive, got {}", s.output.interval),
+        ));
     }
     if !(s.output.probe_interval.is_finite() && s.output.probe_interval >= 0.0) {
-        return Err(FieldError::new("output.probe_interval", format!("must be zero or positive, got {}", s.output.probe_interval)));
+        return Err(FieldError::new(
+            "output.probe_interval",
+            format!("must be zero or positive, got {}", s.output.probe_interval),
+        ));
     }
-    if let Some(l) = s.wall_layers {
-        if l == 0 || l > 10 {
-            return Err(FieldError::new("wall_layers", format!("must be 1..10, got {l}")));
+    if let Some(l) = s.wall_layers
+        && (l == 0 || l > 10)
+    {
+        {
+            return Err(FieldError::new(
+                "wall_layers",
+                format!("must be 1..10, got {l}"),
+            ));
         }
     }
     let dx = s.particle_spacing;
@@ -148,28 +219,46 @@ pub fn validate(s: &SceneSpec) -> Check {
             }
             ShapeSpec::Polygon { vertices } => {
                 if d != 2 {
-                    return Err(FieldError::new(format!("{f}.shape"), "a Polygon is a 2D shape"));
+                    return Err(FieldError::new(
+                        format!("{f}.shape"),
+                        "a Polygon is a 2D shape",
+                    ));
                 }
                 if vertices.len() < 3 || vertices.iter().flatten().any(|v| !v.is_finite()) {
-                    return Err(FieldError::new(format!("{f}.shape.Polygon.vertices"), "needs at least 3 finite vertices"));
+                    return Err(FieldError::new(
+                        format!("{f}.shape.Polygon.vertices"),
+                        "needs at least 3 finite vertices",
+                    ));
                 }
             }
         }
         if let MotionSpec::Velocity(v) = &o.motion {
             finite_vec(&format!("{f}.motion"), v, d)?;
             if !has(Effect::ObstacleMotion) {
-                return Err(FieldError::new("effects", format!("obstacle {k} ('{}') moves: add the ObstacleMotion effect", o.name)));
+                return Err(FieldError::new(
+                    "effects",
+                    format!(
+                        "obstacle {k} ('{}') moves: add the ObstacleMotion effect",
+                        o.name
+                    ),
+                ));
             }
         }
         if let Some(t) = &s.tank {
             let (lo, hi) = shape_bounds(&o.shape, d);
             if (0..d).any(|a| hi[a] <= t.min[a] || lo[a] >= t.max[a]) {
-                return Err(FieldError::new(format!("{f}.shape"), "the obstacle lies entirely outside the tank"));
+                return Err(FieldError::new(
+                    format!("{f}.shape"),
+                    "the obstacle lies entirely outside the tank",
+                ));
             }
         }
     }
     if s.fluid_blocks.is_empty() {
-        return Err(FieldError::new("fluid_blocks", "a scene needs at least one fluid block"));
+        return Err(FieldError::new(
+            "fluid_blocks",
+            "a scene needs at least one fluid block",
+        ));
     }
     let mut estimate = 0.0;
     for (k, b) in s.fluid_blocks.iter().enumerate() {
@@ -182,7 +271,12 @@ pub fn validate(s: &SceneSpec) -> Check {
         for a in 0..d {
             let n = ((b.max[a] - b.min[a]) / dx).round();
             if n < 1.0 {
-                return Err(FieldError::new(&f, format!("is thinner than one particle spacing ({dx} m) along axis {a}: it would hold no particle")));
+                return Err(FieldError::new(
+                    &f,
+                    format!(
+                        "is thinner than one particle spacing ({dx} m) along axis {a}: it would hold no particle"
+                    ),
+                ));
             }
             count *= n;
         }
@@ -194,18 +288,33 @@ pub fn validate(s: &SceneSpec) -> Check {
             }
         }
         if gas {
-            positive(&format!("{f}.density"), b.density.unwrap_or(f64::NAN))
-                .map_err(|_| FieldError::new(format!("{f}.density"), "a gas block needs a positive density"))?;
-            positive(&format!("{f}.pressure"), b.pressure.unwrap_or(f64::NAN))
-                .map_err(|_| FieldError::new(format!("{f}.pressure"), "a gas block needs a positive pressure"))?;
+            positive(&format!("{f}.density"), b.density.unwrap_or(f64::NAN)).map_err(|_| {
+                FieldError::new(
+                    format!("{f}.density"),
+                    "a gas block needs a positive density",
+                )
+            })?;
+            positive(&format!("{f}.pressure"), b.pressure.unwrap_or(f64::NAN)).map_err(|_| {
+                FieldError::new(
+                    format!("{f}.pressure"),
+                    "a gas block needs a positive pressure",
+                )
+            })?;
         }
         for (o, obs) in s.obstacles.iter().enumerate() {
             let (lo, hi) = shape_bounds(&obs.shape, d);
             // Overlap of the block with the obstacle's bounds, shrunk by half a spacing so that fluid
             // touching a face (particles dx/2 from it) is allowed.
-            let overlap = (0..d).all(|a| b.min[a] < hi[a] - 0.5 * dx && b.max[a] > lo[a] + 0.5 * dx);
+            let overlap =
+                (0..d).all(|a| b.min[a] < hi[a] - 0.5 * dx && b.max[a] > lo[a] + 0.5 * dx);
             if overlap && block_hits_shape(b, &obs.shape, dx, d) {
-                return Err(FieldError::new(&f, format!("overlaps obstacle {o} ('{}'); split the block around it", obs.name)));
+                return Err(FieldError::new(
+                    &f,
+                    format!(
+                        "overlaps obstacle {o} ('{}'); split the block around it",
+                        obs.name
+                    ),
+                ));
             }
         }
     }
@@ -222,21 +331,33 @@ pub fn validate(s: &SceneSpec) -> Check {
     for (k, p) in s.probes.iter().enumerate() {
         let f = format!("probes[{k}]");
         if p.name().is_empty() || !names.insert(p.name().to_owned()) {
-            return Err(FieldError::new(format!("{f}.name"), "probe names must be non-empty and unique"));
+            return Err(FieldError::new(
+                format!("{f}.name"),
+                "probe names must be non-empty and unique",
+            ));
         }
         if p.name().contains(['/', '\\']) {
-            return Err(FieldError::new(format!("{f}.name"), "a probe name becomes a file name: no slashes"));
+            return Err(FieldError::new(
+                format!("{f}.name"),
+                "a probe name becomes a file name: no slashes",
+            ));
         }
         match p {
             ProbeSpec::Pressure { at, .. } => finite_vec(&format!("{f}.at"), at, d)?,
             ProbeSpec::WaterHeight { at, .. } => {
                 if d < 2 {
-                    return Err(FieldError::new(&f, "a water-height gauge needs a vertical axis (2D or 3D)"));
+                    return Err(FieldError::new(
+                        &f,
+                        "a water-height gauge needs a vertical axis (2D or 3D)",
+                    ));
                 }
                 finite_vec(&format!("{f}.at"), at, d - 1)?
             }
             ProbeSpec::SurgeFront { axis, .. } if *axis >= d => {
-                return Err(FieldError::new(format!("{f}.axis"), format!("must be below the dimension {d}")));
+                return Err(FieldError::new(
+                    format!("{f}.axis"),
+                    format!("must be below the dimension {d}"),
+                ));
             }
             _ => {}
         }
@@ -246,7 +367,9 @@ pub fn validate(s: &SceneSpec) -> Check {
 
 /// Whether any fluid lattice point of block `b` lies inside `shape` by more than a quarter spacing.
 fn block_hits_shape(b: &FluidBlock, shape: &ShapeSpec, dx: f64, d: usize) -> bool {
-    let n: Vec<usize> = (0..d).map(|a| ((b.max[a] - b.min[a]) / dx).round() as usize).collect();
+    let n: Vec<usize> = (0..d)
+        .map(|a| ((b.max[a] - b.min[a]) / dx).round() as usize)
+        .collect();
     let total: usize = n.iter().product();
     (0..total).any(|code| {
         let mut c = code;
@@ -274,12 +397,21 @@ pub fn shape_signed_distance(shape: &ShapeSpec, p: &[f64]) -> f64 {
             out.sqrt() + ins.min(0.0)
         }
         ShapeSpec::Sphere { center, radius } => {
-            p.iter().zip(center).map(|(a, b)| (a - b).powi(2)).sum::<f64>().sqrt() - radius
+            p.iter()
+                .zip(center)
+                .map(|(a, b)| (a - b).powi(2))
+                .sum::<f64>()
+                .sqrt()
+                - radius
         }
         ShapeSpec::Polygon { vertices } => {
-            let v: Vec<[f32; 2]> = vertices.iter().map(|v| [v[0] as f32, v[1] as f32]).collect();
+            let v: Vec<[f32; 2]> = vertices
+                .iter()
+                .map(|v| [v[0] as f32, v[1] as f32])
+                .collect();
             crate::geometry::SolidShape::<2>::Polygon { vertices: v }
-                .signed_distance(crate::core::vector::Vect([p[0] as f32, p[1] as f32])) as f64
+                .signed_distance(crate::core::vector::Vect([p[0] as f32, p[1] as f32]))
+                as f64
         }
     }
 }

@@ -3,16 +3,24 @@
 use super::plugin::SphPlugin;
 use super::state::{SimClock, SimStatus};
 use crate::scene::SceneSpec;
-use bevy::app::{TaskPoolOptions, TaskPoolPlugin};
 use bevy::app::PluginsState;
+use bevy::app::{TaskPoolOptions, TaskPoolPlugin};
 use bevy::prelude::*;
 use bevy::time::TimeUpdateStrategy;
 
 /// The thread budget shared by rayon (the core's loops) and bevy's task pools.
 pub fn thread_budget(threads: Option<usize>) -> usize {
-    let n = threads.unwrap_or_else(|| std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1)).max(1);
+    let n = threads
+        .unwrap_or_else(|| {
+            std::thread::available_parallelism()
+                .map(|n| n.get())
+                .unwrap_or(1)
+        })
+        .max(1);
     // The global rayon pool can be set once per process; later calls keep the first budget.
-    let _ = rayon::ThreadPoolBuilder::new().num_threads(n).build_global();
+    let _ = rayon::ThreadPoolBuilder::new()
+        .num_threads(n)
+        .build_global();
     n
 }
 
@@ -21,9 +29,11 @@ pub fn thread_budget(threads: Option<usize>) -> usize {
 pub fn headless_app(scene: SceneSpec, threads: Option<usize>) -> App {
     let n = thread_budget(threads);
     let mut app = App::new();
-    app.add_plugins(MinimalPlugins.set(TaskPoolPlugin { task_pool_options: TaskPoolOptions::with_num_threads(n) }))
-        .insert_resource(TimeUpdateStrategy::FixedTimesteps(1))
-        .add_plugins(SphPlugin { scene });
+    app.add_plugins(MinimalPlugins.set(TaskPoolPlugin {
+        task_pool_options: TaskPoolOptions::with_num_threads(n),
+    }))
+    .insert_resource(TimeUpdateStrategy::FixedTimesteps(1))
+    .add_plugins(SphPlugin { scene });
     app
 }
 
@@ -38,7 +48,11 @@ pub fn ready(app: &mut App) {
 
 /// Runs until the scene's end (or `until`, if earlier) or a failure; calls `on_step` after each
 /// advection step. Returns the final status.
-pub fn run_headless(app: &mut App, until: Option<f64>, mut on_step: impl FnMut(&mut App)) -> SimStatus {
+pub fn run_headless(
+    app: &mut App,
+    until: Option<f64>,
+    mut on_step: impl FnMut(&mut App),
+) -> SimStatus {
     if let Some(t) = until {
         let mut clock = app.world_mut().resource_mut::<SimClock>();
         clock.end_time = clock.end_time.min(t);

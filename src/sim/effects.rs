@@ -48,7 +48,10 @@ effect_plugin!(
 
 impl<const D: usize> Plugin for GravityPlugin<D> {
     fn build(&self, app: &mut App) {
-        app.add_systems(AcousticSchedule, apply_gravity::<D>.in_set(AcousticSystems::BodyForces));
+        app.add_systems(
+            AcousticSchedule,
+            apply_gravity::<D>.in_set(AcousticSystems::BodyForces),
+        );
     }
 }
 
@@ -60,25 +63,40 @@ impl<const D: usize> Plugin for ViscosityPlugin<D> {
 
 impl<const D: usize> Plugin for KernelCorrectionPlugin<D> {
     fn build(&self, app: &mut App) {
-        app.add_systems(FixedUpdate, kernel_correction::<D>.in_set(DensitySystems::Correct));
+        app.add_systems(
+            FixedUpdate,
+            kernel_correction::<D>.in_set(DensitySystems::Correct),
+        );
     }
 }
 
 impl<const D: usize> Plugin for DensityReinitialisationPlugin<D> {
     fn build(&self, app: &mut App) {
-        app.add_systems(FixedUpdate, density_reinitialisation::<D>.in_set(DensitySystems::Reinitialise));
+        app.add_systems(
+            FixedUpdate,
+            density_reinitialisation::<D>.in_set(DensitySystems::Reinitialise),
+        );
     }
 }
 
 impl<const D: usize> Plugin for EnergyEquationPlugin<D> {
     fn build(&self, app: &mut App) {
-        app.add_systems(AcousticSchedule, energy_equation::<D>.in_set(AcousticSystems::Momentum));
+        app.add_systems(
+            AcousticSchedule,
+            energy_equation::<D>.in_set(AcousticSystems::Momentum),
+        );
     }
 }
 
 impl<const D: usize> Plugin for ObstacleMotionPlugin<D> {
     fn build(&self, app: &mut App) {
-        app.add_systems(FixedUpdate, (prescribe_solid_velocities::<D>.in_set(SphSystems::Prepare), track_solid_offsets::<D>.in_set(SphSystems::Diagnostics)));
+        app.add_systems(
+            FixedUpdate,
+            (
+                prescribe_solid_velocities::<D>.in_set(SphSystems::Prepare),
+                track_solid_offsets::<D>.in_set(SphSystems::Diagnostics),
+            ),
+        );
     }
 }
 
@@ -105,7 +123,10 @@ impl<const D: usize> EffectPlugins<D> {
         let mut effects = scene.effects.clone();
         effects.sort();
         effects.dedup();
-        Self { effects, _dim: PhantomData }
+        Self {
+            effects,
+            _dim: PhantomData,
+        }
     }
 }
 
@@ -116,7 +137,9 @@ impl<const D: usize> Plugin for EffectPlugins<D> {
                 Effect::Gravity => app.add_plugins(GravityPlugin::<D>),
                 Effect::Viscosity => app.add_plugins(ViscosityPlugin::<D>),
                 Effect::KernelCorrection => app.add_plugins(KernelCorrectionPlugin::<D>),
-                Effect::DensityReinitialisation => app.add_plugins(DensityReinitialisationPlugin::<D>),
+                Effect::DensityReinitialisation => {
+                    app.add_plugins(DensityReinitialisationPlugin::<D>)
+                }
                 Effect::EnergyEquation => app.add_plugins(EnergyEquationPlugin::<D>),
                 Effect::ObstacleMotion => app.add_plugins(ObstacleMotionPlugin::<D>),
             };
@@ -129,24 +152,37 @@ fn apply_gravity<const D: usize>(mut st: ResMut<SphState<D>>) {
     add_body_force(&mut st.particles, g);
 }
 
-fn viscous_forces<const D: usize>(mut st: ResMut<SphState<D>>, mut timers: ResMut<StageTimers>, mut work: ResMut<WorkCounters>) {
+fn viscous_forces<const D: usize>(
+    mut st: ResMut<SphState<D>>,
+    mut timers: ResMut<StageTimers>,
+    mut work: ResMut<WorkCounters>,
+) {
     let t0 = Instant::now();
     let st = &mut *st;
     work.viscous_pairs += viscous_acceleration(&mut st.particles, &st.neighbours, &st.scheme);
     timers.add(Stage::Forces, t0);
 }
 
-fn kernel_correction<const D: usize>(mut st: ResMut<SphState<D>>, mut timers: ResMut<StageTimers>, mut work: ResMut<WorkCounters>) {
+fn kernel_correction<const D: usize>(
+    mut st: ResMut<SphState<D>>,
+    mut timers: ResMut<StageTimers>,
+    mut work: ResMut<WorkCounters>,
+) {
     let t0 = Instant::now();
     let st = &mut *st;
     work.correction_pairs += update_correction(&mut st.particles, &st.neighbours);
     timers.add(Stage::Density, t0);
 }
 
-fn density_reinitialisation<const D: usize>(mut st: ResMut<SphState<D>>, mut timers: ResMut<StageTimers>, mut work: ResMut<WorkCounters>) {
+fn density_reinitialisation<const D: usize>(
+    mut st: ResMut<SphState<D>>,
+    mut timers: ResMut<StageTimers>,
+    mut work: ResMut<WorkCounters>,
+) {
     let t0 = Instant::now();
     let st = &mut *st;
-    work.reinitialisation_pairs += reinitialise_density(&mut st.particles, &st.neighbours, &st.scheme);
+    work.reinitialisation_pairs +=
+        reinitialise_density(&mut st.particles, &st.neighbours, &st.scheme);
     update_pressure(&mut st.particles, &st.scheme);
     timers.add(Stage::Density, t0);
 }
@@ -157,7 +193,10 @@ fn energy_equation<const D: usize>(mut st: ResMut<SphState<D>>, mut work: ResMut
 }
 
 /// Copies each solid's prescribed velocity onto its boundary particles (and into the scheme).
-fn prescribe_solid_velocities<const D: usize>(mut st: ResMut<SphState<D>>, mut timers: ResMut<StageTimers>) {
+fn prescribe_solid_velocities<const D: usize>(
+    mut st: ResMut<SphState<D>>,
+    mut timers: ResMut<StageTimers>,
+) {
     let t0 = Instant::now();
     let st = &mut *st;
     for (k, s) in st.solids.iter().enumerate() {

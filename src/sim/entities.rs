@@ -71,17 +71,36 @@ pub fn spawn_entities<const D: usize>(world: &mut World) {
         let solids: Vec<(String, bool, [f32; 3])> = st
             .solids
             .iter()
-            .map(|s| (s.name.clone(), matches!(s.geometry, SolidGeometry::Tank { .. }), pad(s.velocity)))
+            .map(|s| {
+                (
+                    s.name.clone(),
+                    matches!(s.geometry, SolidGeometry::Tank { .. }),
+                    pad(s.velocity),
+                )
+            })
             .collect();
         let p = &st.particles;
         let mut by_id: Vec<(u32, Kind, ParticleState)> = (0..p.len())
             .map(|i| {
-                (p.id[i], p.kind[i], ParticleState { position: pad(p.pos[i]), velocity: pad(p.vel[i]), density: p.rho[i], pressure: p.p[i] })
+                (
+                    p.id[i],
+                    p.kind[i],
+                    ParticleState {
+                        position: pad(p.pos[i]),
+                        velocity: pad(p.vel[i]),
+                        density: p.rho[i],
+                        pressure: p.p[i],
+                    },
+                )
             })
             .collect();
         by_id.sort_by_key(|x| x.0);
         let scene = &world.resource::<super::plugin::ActiveScene>().0;
-        (solids, by_id, (scene.probes.clone(), scene.obstacles.clone()))
+        (
+            solids,
+            by_id,
+            (scene.probes.clone(), scene.obstacles.clone()),
+        )
     };
     let (probes, obstacles) = probes;
     let mut obstacles = obstacles.into_iter();
@@ -89,7 +108,16 @@ pub fn spawn_entities<const D: usize>(world: &mut World) {
         .into_iter()
         .enumerate()
         .map(|(k, (name, tank, velocity))| {
-            let mut e = world.spawn((Solid { index: k as u16, name }, SolidPose { offset: [0.0; 3], velocity }));
+            let mut e = world.spawn((
+                Solid {
+                    index: k as u16,
+                    name,
+                },
+                SolidPose {
+                    offset: [0.0; 3],
+                    velocity,
+                },
+            ));
             if tank {
                 e.insert(Tank);
             } else if let Some(o) = obstacles.next() {
@@ -99,18 +127,40 @@ pub fn spawn_entities<const D: usize>(world: &mut World) {
         })
         .collect();
     let mut entities = Vec::with_capacity(particles.len());
-    let fluid: Vec<_> = particles.iter().filter(|x| x.1.is_fluid()).map(|&(id, _, s)| (Particle { id, fluid: true }, s)).collect();
-    let fluid_ids: Vec<u32> = particles.iter().filter(|x| x.1.is_fluid()).map(|x| x.0).collect();
-    let mut pairs: Vec<(u32, Entity)> = fluid_ids.into_iter().zip(world.spawn_batch(fluid)).collect();
+    let fluid: Vec<_> = particles
+        .iter()
+        .filter(|x| x.1.is_fluid())
+        .map(|&(id, _, s)| (Particle { id, fluid: true }, s))
+        .collect();
+    let fluid_ids: Vec<u32> = particles
+        .iter()
+        .filter(|x| x.1.is_fluid())
+        .map(|x| x.0)
+        .collect();
+    let mut pairs: Vec<(u32, Entity)> = fluid_ids
+        .into_iter()
+        .zip(world.spawn_batch(fluid))
+        .collect();
     let boundary: Vec<_> = particles
         .iter()
         .filter_map(|&(id, kind, s)| match kind {
-            Kind::Boundary(owner) => Some((id, (Particle { id, fluid: false }, s, ChildOf(solid_entities[owner as usize])))),
+            Kind::Boundary(owner) => Some((
+                id,
+                (
+                    Particle { id, fluid: false },
+                    s,
+                    ChildOf(solid_entities[owner as usize]),
+                ),
+            )),
             Kind::Fluid => None,
         })
         .collect();
     let boundary_ids: Vec<u32> = boundary.iter().map(|b| b.0).collect();
-    pairs.extend(boundary_ids.into_iter().zip(world.spawn_batch(boundary.into_iter().map(|b| b.1))));
+    pairs.extend(
+        boundary_ids
+            .into_iter()
+            .zip(world.spawn_batch(boundary.into_iter().map(|b| b.1))),
+    );
     pairs.sort_by_key(|p| p.0);
     entities.extend(pairs.into_iter().map(|p| p.1));
     world.insert_resource(ParticleEntities(entities));
@@ -130,7 +180,12 @@ pub fn writeback<const D: usize>(
     let p = &st.particles;
     particles.par_iter_mut().for_each(|(particle, mut state)| {
         let k = st.slot_of_id[particle.id as usize] as usize;
-        *state = ParticleState { position: pad(p.pos[k]), velocity: pad(p.vel[k]), density: p.rho[k], pressure: p.p[k] };
+        *state = ParticleState {
+            position: pad(p.pos[k]),
+            velocity: pad(p.vel[k]),
+            density: p.rho[k],
+            pressure: p.p[k],
+        };
     });
     for (solid, mut pose) in &mut solids {
         let k = solid.index as usize;

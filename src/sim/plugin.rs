@@ -79,9 +79,15 @@ pub struct SphPlugin {
 impl Plugin for SphPlugin {
     fn build(&self, app: &mut App) {
         match self.scene.dimension {
-            1 => app.add_plugins(SphCorePlugin::<1> { scene: self.scene.clone() }),
-            2 => app.add_plugins(SphCorePlugin::<2> { scene: self.scene.clone() }),
-            3 => app.add_plugins(SphCorePlugin::<3> { scene: self.scene.clone() }),
+            1 => app.add_plugins(SphCorePlugin::<1> {
+                scene: self.scene.clone(),
+            }),
+            2 => app.add_plugins(SphCorePlugin::<2> {
+                scene: self.scene.clone(),
+            }),
+            3 => app.add_plugins(SphCorePlugin::<3> {
+                scene: self.scene.clone(),
+            }),
             d => panic!("validated scenes have dimension 1..3, got {d}"),
         };
     }
@@ -101,7 +107,10 @@ impl<const D: usize> Plugin for SphCorePlugin<D> {
     fn build(&self, app: &mut App) {
         let scene = self.scene.clone();
         app.insert_resource(new_state::<D>(&scene))
-            .insert_resource(SimClock { end_time: scene.end_time, ..default() })
+            .insert_resource(SimClock {
+                end_time: scene.end_time,
+                ..default()
+            })
             .init_resource::<SimStatus>()
             .init_resource::<StageTimers>()
             .init_resource::<WorkCounters>()
@@ -124,7 +133,9 @@ impl<const D: usize> Plugin for SphCorePlugin<D> {
             )
             .configure_sets(
                 FixedUpdate,
-                (DensitySystems::Reinitialise, DensitySystems::Correct).chain().in_set(SphSystems::Density),
+                (DensitySystems::Reinitialise, DensitySystems::Correct)
+                    .chain()
+                    .in_set(SphSystems::Density),
             )
             .configure_sets(
                 AcousticSchedule,
@@ -140,13 +151,18 @@ impl<const D: usize> Plugin for SphCorePlugin<D> {
             )
             .init_resource::<ProbeClock>()
             .add_systems(Startup, spawn_entities::<D>)
-            .add_systems(PostStartup, (sample_probes::<D>, record_initial_energy::<D>))
+            .add_systems(
+                PostStartup,
+                (sample_probes::<D>, record_initial_energy::<D>),
+            )
             .add_systems(
                 FixedUpdate,
                 (
                     bin_and_list::<D>.in_set(SphSystems::Bin),
                     run_acoustic_substeps::<D>.in_set(SphSystems::Integrate),
-                    (advance_clock::<D>, guard::<D>, sample_probes::<D>).chain().in_set(SphSystems::Diagnostics),
+                    (advance_clock::<D>, guard::<D>, sample_probes::<D>)
+                        .chain()
+                        .in_set(SphSystems::Diagnostics),
                     writeback::<D>.in_set(SphSystems::Writeback),
                 ),
             )

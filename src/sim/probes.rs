@@ -5,9 +5,9 @@ use crate::core::grid::CellGrid;
 use crate::core::particles::Particles;
 use crate::core::scheme::Scheme;
 use crate::core::vector::Vect;
+use crate::geometry::SolidShape;
 use crate::scene::ProbeSpec;
 use crate::scene::build::SolidGeometry;
-use crate::geometry::SolidShape;
 use bevy::prelude::*;
 use std::time::Instant;
 
@@ -33,7 +33,10 @@ impl ProbeSeries {
             ProbeSpec::SurgeFront { .. } => vec!["front_m"],
             ProbeSpec::Energy { .. } => vec!["kinetic_j", "potential_j", "internal_j", "total_j"],
         };
-        Self { columns, ..default() }
+        Self {
+            columns,
+            ..default()
+        }
     }
 }
 
@@ -100,15 +103,26 @@ pub fn water_height_at<const D: usize>(st: &SphState<D>, at: &[f64]) -> f64 {
 /// Vertical extent to scan: the tank floor (or lowest fluid) to the highest fluid particle.
 fn vertical_range<const D: usize>(st: &SphState<D>) -> (f32, f32) {
     let p = &st.particles;
-    let top = (0..p.len()).filter(|&i| p.kind[i].is_fluid()).map(|i| p.pos[i][D - 1]).fold(f32::MIN, f32::max);
+    let top = (0..p.len())
+        .filter(|&i| p.kind[i].is_fluid())
+        .map(|i| p.pos[i][D - 1])
+        .fold(f32::MIN, f32::max);
     let floor = st
         .solids
         .iter()
         .find_map(|s| match &s.geometry {
-            SolidGeometry::Tank { interior: SolidShape::Box { min, .. }, .. } => Some(min[D - 1]),
+            SolidGeometry::Tank {
+                interior: SolidShape::Box { min, .. },
+                ..
+            } => Some(min[D - 1]),
             _ => None,
         })
-        .unwrap_or_else(|| (0..p.len()).filter(|&i| p.kind[i].is_fluid()).map(|i| p.pos[i][D - 1]).fold(f32::MAX, f32::min));
+        .unwrap_or_else(|| {
+            (0..p.len())
+                .filter(|&i| p.kind[i].is_fluid())
+                .map(|i| p.pos[i][D - 1])
+                .fold(f32::MAX, f32::min)
+        });
     (floor, top + st.dx)
 }
 
@@ -119,11 +133,17 @@ pub fn surge_front<const D: usize>(st: &SphState<D>, axis: usize) -> f64 {
         .solids
         .iter()
         .find_map(|s| match &s.geometry {
-            SolidGeometry::Tank { interior: SolidShape::Box { min, .. }, .. } => Some(min[axis]),
+            SolidGeometry::Tank {
+                interior: SolidShape::Box { min, .. },
+                ..
+            } => Some(min[axis]),
             _ => None,
         })
         .unwrap_or(0.0);
-    let front = (0..p.len()).filter(|&i| p.kind[i].is_fluid()).map(|i| p.pos[i][axis]).fold(f32::MIN, f32::max);
+    let front = (0..p.len())
+        .filter(|&i| p.kind[i].is_fluid())
+        .map(|i| p.pos[i][axis])
+        .fold(f32::MIN, f32::max);
     (front + 0.5 * st.dx - origin) as f64
 }
 
@@ -155,7 +175,11 @@ pub fn sample_probes<const D: usize>(
     if clock.time + 1e-12 < next.next && !clock.finished() {
         return;
     }
-    next.next = if interval > 0.0 { (clock.time / interval).floor() * interval + interval } else { clock.time };
+    next.next = if interval > 0.0 {
+        (clock.time / interval).floor() * interval + interval
+    } else {
+        clock.time
+    };
     for (probe, mut series) in &mut probes {
         let row = sample(&st, &probe.spec);
         series.times.push(clock.time);

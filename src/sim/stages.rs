@@ -38,11 +38,20 @@ fn rebuild_lists<const D: usize>(st: &mut SphState<D>) {
     for (k, &id) in st.particles.id.iter().enumerate() {
         st.slot_of_id[id as usize] = k as u32;
     }
-    build_neighbours(&st.particles, &st.grid, &st.scheme.kernel, &mut st.neighbours);
+    build_neighbours(
+        &st.particles,
+        &st.grid,
+        &st.scheme.kernel,
+        &mut st.neighbours,
+    );
 }
 
 /// Bin: counting sort into cells and neighbour lists with frozen pair geometry.
-pub fn bin_and_list<const D: usize>(mut st: ResMut<SphState<D>>, mut timers: ResMut<StageTimers>, mut work: ResMut<WorkCounters>) {
+pub fn bin_and_list<const D: usize>(
+    mut st: ResMut<SphState<D>>,
+    mut timers: ResMut<StageTimers>,
+    mut work: ResMut<WorkCounters>,
+) {
     let t0 = Instant::now();
     rebuild_lists(&mut st);
     work.neighbour_pairs += st.neighbours.pair_count() as u64;
@@ -78,18 +87,26 @@ pub fn run_acoustic_substeps<const D: usize>(world: &mut World) {
         clock.dt_acoustic = dt;
         clock.particle_steps += n;
     }
-    world.resource_mut::<StageTimers>().add(Stage::Integrate, t0);
+    world
+        .resource_mut::<StageTimers>()
+        .add(Stage::Integrate, t0);
 }
 
 /// ρ += ½Δt·dρ/dt (rates of the previous sub-step), then p and c.
-pub fn half_kick_density_and_pressure<const D: usize>(mut st: ResMut<SphState<D>>, dt: Res<SubstepDt>) {
+pub fn half_kick_density_and_pressure<const D: usize>(
+    mut st: ResMut<SphState<D>>,
+    dt: Res<SubstepDt>,
+) {
     let st = &mut *st;
     integrate::kick_density(&mut st.particles, 0.5 * dt.0);
     integrate::update_pressure(&mut st.particles, &st.scheme);
 }
 
 /// Riemann momentum rates.
-pub fn riemann_momentum<const D: usize>(mut st: ResMut<SphState<D>>, mut work: ResMut<WorkCounters>) {
+pub fn riemann_momentum<const D: usize>(
+    mut st: ResMut<SphState<D>>,
+    mut work: ResMut<WorkCounters>,
+) {
     let st = &mut *st;
     work.pressure_pairs += momentum_rates(&mut st.particles, &st.neighbours, &st.scheme);
 }
@@ -101,13 +118,19 @@ pub fn kick_velocity_half_drift<const D: usize>(mut st: ResMut<SphState<D>>, dt:
 }
 
 /// Riemann continuity rates with the new velocities.
-pub fn riemann_continuity<const D: usize>(mut st: ResMut<SphState<D>>, mut work: ResMut<WorkCounters>) {
+pub fn riemann_continuity<const D: usize>(
+    mut st: ResMut<SphState<D>>,
+    mut work: ResMut<WorkCounters>,
+) {
     let st = &mut *st;
     work.pressure_pairs += continuity_rates(&mut st.particles, &st.neighbours, &st.scheme);
 }
 
 /// ρ += ½Δt·dρ/dt, second half drift.
-pub fn half_kick_density_half_drift<const D: usize>(mut st: ResMut<SphState<D>>, dt: Res<SubstepDt>) {
+pub fn half_kick_density_half_drift<const D: usize>(
+    mut st: ResMut<SphState<D>>,
+    dt: Res<SubstepDt>,
+) {
     integrate::kick_density(&mut st.particles, 0.5 * dt.0);
     integrate::drift(&mut st.particles, 0.5 * dt.0);
 }
@@ -152,13 +175,7 @@ pub fn guard<const D: usize>(
         *status = SimStatus::Failed(format!(
             "guard tripped after advection step {} (t = {:.6} s, stage integrate): particle id {} at {:?} has \
              density {} (ρ0 = {rho0}, runaway bound {bound:.3} relative), pressure {}, velocity {:?}",
-            clock.advection_steps,
-            clock.time,
-            p.id[i],
-            p.pos[i].0,
-            p.rho[i],
-            p.p[i],
-            p.vel[i].0
+            clock.advection_steps, clock.time, p.id[i], p.pos[i].0, p.rho[i], p.p[i], p.vel[i].0
         ));
     }
     timers.add(Stage::Diagnostics, t0);

@@ -72,7 +72,14 @@ pub enum Stage {
 }
 
 impl Stage {
-    pub const ALL: [Stage; 6] = [Stage::Sync, Stage::Bin, Stage::Density, Stage::Forces, Stage::Integrate, Stage::Diagnostics];
+    pub const ALL: [Stage; 6] = [
+        Stage::Sync,
+        Stage::Bin,
+        Stage::Density,
+        Stage::Forces,
+        Stage::Integrate,
+        Stage::Diagnostics,
+    ];
     pub fn name(self) -> &'static str {
         match self {
             Stage::Sync => "sync",
@@ -101,7 +108,10 @@ impl StageTimers {
     /// Fraction of the timed wall time per stage.
     pub fn shares(&self) -> Vec<(&'static str, f64)> {
         let total = self.total().max(1e-12);
-        Stage::ALL.iter().map(|s| (s.name(), self.seconds[*s as usize] / total)).collect()
+        Stage::ALL
+            .iter()
+            .map(|s| (s.name(), self.seconds[*s as usize] / total))
+            .collect()
     }
 }
 

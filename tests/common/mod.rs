@@ -8,7 +8,9 @@ use std::path::Path;
 
 /// Loads `scenes/<name>` with overrides; panics with the scene error (tests only).
 pub fn scene(name: &str, overrides: &[&str]) -> SceneSpec {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes").join(name);
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("scenes")
+        .join(name);
     let overrides: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
     load_scene(&path, &overrides).unwrap_or_else(|e| panic!("{e}"))
 }
