@@ -90,6 +90,29 @@ fn solve_pair<const D: usize>(
     (star, rel, other.vol)
 }
 
+/// Runs `rate(i, me, pairs)` for every fluid particle in parallel into `out` (zero for boundary
+/// particles): the gather loop all pair rates share. Returns the number of pair evaluations.
+fn gather<const D: usize, T: Send + Sync + Copy>(
+    out: &mut [T],
+    peers: &[Peer<D>],
+    list: &NeighbourList<D>,
+    zero: T,
+    rate: impl Fn(usize, &Peer<D>, &[Pair<D>]) -> T + Sync,
+) -> u64 {
+    out.par_iter_mut()
+        .enumerate()
+        .with_min_len(256)
+        .for_each(|(i, o)| {
+            let me = &peers[i];
+            *o = if me.owner == FLUID {
+                rate(i, me, list.of(i))
+            } else {
+                zero
+            };
+        });
+    list.pair_count() as u64
+}
+
 /// dv/dt = −(2/ρ_i) Σ_j V_j p* ∇_i W_ij (seed eq. 12) for every fluid particle, from the current
 /// pressures and velocities. Returns the number of pair evaluations.
 pub fn momentum_rates<const D: usize>(
@@ -98,25 +121,14 @@ pub fn momentum_rates<const D: usize>(
     scheme: &Scheme<D>,
 ) -> u64 {
     let peers = peers(parts);
-    parts
-        .acc
-        .par_iter_mut()
-        .enumerate()
-        .with_min_len(256)
-        .for_each(|(i, a)| {
-            let me = &peers[i];
-            if me.owner != FLUID {
-                *a = Vect::ZERO;
-                return;
-            }
-            let mut force = Vect::ZERO;
-            for pair in list.of(i) {
-                let (star, _, vol_j) = solve_pair(&peers, scheme, me, pair);
-                force += pair.e * (pair.dw * vol_j * star.p_star);
-            }
-            *a = force * (-2.0 / me.rho);
-        });
-    list.pair_count() as u64
+    gather(&mut parts.acc, &peers, list, Vect::ZERO, |_, me, pairs| {
+        let mut force = Vect::ZERO;
+        for pair in pairs {
+            let (star, _, vol_j) = solve_pair(&peers, scheme, me, pair);
+            force += pair.e * (pair.dw * vol_j * star.p_star);
+        }
+        force * (-2.0 / me.rho)
+    })
 }
 
 /// dρ/dt = 2ρ_i Σ_j V_j (v_i − v*)·(B_i ∇_i W_ij) (seed eq. 11) for every fluid particle, from the
@@ -130,24 +142,15 @@ pub fn continuity_rates<const D: usize>(
     let Particles {
         drho, correction, ..
     } = parts;
-    drho.par_iter_mut()
-        .enumerate()
-        .with_min_len(256)
-        .for_each(|(i, dr)| {
-            let me = &peers[i];
-            if me.owner != FLUID {
-                *dr = 0.0;
-                return;
-            }
-            let b = correction[i];
-            let mut div = 0.0;
-            for pair in list.of(i) {
-                let (_, rel, vol_j) = solve_pair(&peers, scheme, me, pair);
-                div += vol_j * pair.dw * rel.dot(b.mul_vec(pair.e));
-            }
-            *dr = 2.0 * me.rho * div;
-        });
-    list.pair_count() as u64
+    gather(drho, &peers, list, 0.0, |i, me, pairs| {
+        let b = correction[i];
+        let mut div = 0.0;
+        for pair in pairs {
+            let (_, rel, vol_j) = solve_pair(&peers, scheme, me, pair);
+            div += vol_j * pair.dw * rel.dot(b.mul_vec(pair.e));
+        }
+        2.0 * me.rho * div
+    })
 }
 
 /// de/dt = (2/ρ_i) Σ_j V_j p* (v_i − v*)·∇_i W_ij: the work of the same interface states the
@@ -158,23 +161,12 @@ pub fn energy_rates<const D: usize>(
     scheme: &Scheme<D>,
 ) -> u64 {
     let peers = peers(parts);
-    parts
-        .de
-        .par_iter_mut()
-        .enumerate()
-        .with_min_len(256)
-        .for_each(|(i, out)| {
-            let me = &peers[i];
-            if me.owner != FLUID {
-                *out = 0.0;
-                return;
-            }
-            let mut sum = 0.0;
-            for pair in list.of(i) {
-                let (star, rel, vol_j) = solve_pair(&peers, scheme, me, pair);
-                sum += vol_j * star.p_star * pair.dw * rel.dot(pair.e);
-            }
-            *out = 2.0 / me.rho * sum;
-        });
-    list.pair_count() as u64
+    gather(&mut parts.de, &peers, list, 0.0, |_, me, pairs| {
+        let mut sum = 0.0;
+        for pair in pairs {
+            let (star, rel, vol_j) = solve_pair(&peers, scheme, me, pair);
+            sum += vol_j * star.p_star * pair.dw * rel.dot(pair.e);
+        }
+        2.0 / me.rho * sum
+    })
 }
