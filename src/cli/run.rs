@@ -103,7 +103,7 @@ fn prepare_out_dir(out: &Path, force: bool) -> Result<(), String> {
     std::fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))
 }
 
-fn progress_bar(quiet: bool, end: f64) -> Option<ProgressBar> {
+fn progress_bar(quiet: bool) -> Option<ProgressBar> {
     if quiet {
         return None;
     }
@@ -116,7 +116,6 @@ fn progress_bar(quiet: bool, end: f64) -> Option<ProgressBar> {
         // Not a terminal: plain lines from the caller, no bar.
         bar.set_draw_target(ProgressDrawTarget::hidden());
     }
-    let _ = end;
     Some(bar)
 }
 
@@ -144,7 +143,7 @@ fn run_dim<const D: usize>(scene: SceneSpec, out: &Path, args: &RunArgs) -> i32 
             out.display()
         );
     }
-    let bar = progress_bar(args.quiet, end);
+    let bar = progress_bar(args.quiet);
     let tty = std::io::stderr().is_terminal();
     let start = Instant::now();
     let mut last_line = Instant::now();
