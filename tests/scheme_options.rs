@@ -1,0 +1,80 @@
+//! Contract: every scheme option the scene format offers runs a dam break stably and moves its
+//! front: kernels (cubic spline, Wendland C2), impedance (mean ρc, Roe), dissipation (limiter,
+//! full), wall pressure (clamped, extrapolated) and equations of state (linear, Tait γ = 7).
+//! Each variant runs Martin & Moyce's column at a/dx = 20 to T = 2 and must stay finite (the
+//! guard), keep |ρ−ρ0|/ρ0 below 3·U_ref/c0 = 0.3, and put the front within 20% of the table at
+//! T = 1.98 (the baseline is 4.5% ahead there at this resolution).
+//!
+//! Full Riemann dissipation is the exception, and the test pins it: Z̃ = ρc on every pair acts
+//! like a strong artificial viscosity, and against the mirrored wall state it also drags the flow
+//! along the floor, so its front lags (measured −29% at T = 1.98). That is the seed paper's case
+//! for the low-dissipation limiter, measured rather than asserted.
+
+mod common;
+use sluice::reference::martin_moyce::{interpolate, surge_front_table};
+use sluice::sim::SphState;
+use sluice::sim::probes::{Probe, ProbeSeries};
+
+fn front_error(overrides: &[&str]) -> f64 {
+    let mut o = vec!["particle_spacing=0.05"];
+    o.extend_from_slice(overrides);
+    let scene = common::scene("bench/dambreak_val2d.ron", &o);
+    let t_scale = (2.0f64 * 9.81).sqrt();
+    let mut app = common::run(scene, Some(2.1 / t_scale), |_| {});
+    let world = app.world_mut();
+    let st = world.resource::<SphState<2>>();
+    let dev = st
+        .particles
+        .rho
+        .iter()
+        .zip(&st.particles.kind)
+        .filter(|(_, k)| k.is_fluid())
+        .map(|(r, _)| ((r - 1000.0) / 1000.0).abs())
+        .fold(0.0f32, f32::max);
+    assert!(dev < 0.3, "{overrides:?}: density deviation {dev}");
+    let mut q = world.query::<(&Probe, &ProbeSeries)>();
+    let (_, series) = q
+        .iter(world)
+        .find(|(p, _)| p.spec.name() == "front")
+        .unwrap();
+    let sim: Vec<(f64, f64)> = series
+        .times
+        .iter()
+        .zip(&series.rows)
+        .map(|(t, r)| (t * t_scale, r[0]))
+        .collect();
+    let table = surge_front_table(include_str!("data/mm1952_surge_front.csv"));
+    let (t, z) = table
+        .iter()
+        .copied()
+        .find(|p| (p.0 - 1.98).abs() < 1e-9)
+        .unwrap();
+    (interpolate(&sim, t).unwrap() - z) / z
+}
+
+#[test]
+fn every_scheme_option_runs_a_dam_break() {
+    let variants: &[&[&str]] = &[
+        &[],
+        &["kernel=WendlandC2"],
+        &["riemann.impedance=Roe"],
+        &["riemann.wall_pressure=Extrapolated"],
+        &["fluid.eos={\"Tait\":{\"gamma\":7}}"],
+        &["effects=[\"Gravity\"]"],
+    ];
+    for v in variants {
+        let e = front_error(v);
+        println!("{v:?}: front error at T = 1.98: {:+.1}%", 100.0 * e);
+        assert!(e.abs() < 0.2, "{v:?}: front error {e}");
+    }
+    let full = front_error(&["riemann.dissipation=Full"]);
+    let limiter = front_error(&[]);
+    println!(
+        "full dissipation: front error at T = 1.98: {:+.1}%",
+        100.0 * full
+    );
+    assert!(
+        full < limiter - 0.15 && full > -0.5,
+        "full {full} vs limiter {limiter}"
+    );
+}
