@@ -9,7 +9,8 @@ fn main() {
         Some(Command::Run(args)) => run::run(&args),
         Some(Command::Bench(args)) => bench::bench(&args),
         None => {
-            // No arguments: the default scene, headless until the window front end lands.
+            // No arguments: the default scene, headless until the window front end lands; like
+            // `run`, it refuses to overwrite earlier results without --force.
             let args = run::RunArgs {
                 scene: DEFAULT_SCENE.into(),
                 headless: false,
@@ -18,7 +19,7 @@ fn main() {
                 overrides: vec![],
                 format: None,
                 threads: None,
-                force: true,
+                force: false,
                 quiet: false,
             };
             run::run(&args)
