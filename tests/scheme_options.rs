@@ -61,6 +61,7 @@ fn every_scheme_option_runs_a_dam_break() {
         &["riemann.wall_pressure=Extrapolated"],
         &["fluid.eos={\"Tait\":{\"gamma\":7}}"],
         &["effects=[\"Gravity\"]"],
+        &["scheme={\"Classic\":{\"alpha\":0.02}}"],
     ];
     for v in variants {
         let e = front_error(v);

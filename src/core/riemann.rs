@@ -56,6 +56,52 @@ pub struct RiemannOptions {
     pub wall_pressure: WallPressure,
 }
 
+/// How a pair's interface state is formed.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, Default)]
+pub enum PairScheme {
+    /// The linearised Riemann solver with the options of [`RiemannOptions`].
+    #[default]
+    Riemann,
+    /// Classic WCSPH, the baseline to compare against: mean pressure and velocity, plus Monaghan's
+    /// artificial viscosity Π_ij = −α c̄ h μ_ij / ρ̄ (μ_ij = h v_ij·r_ij / (r² + 0.01h²), only for
+    /// approaching pairs), no Riemann dissipation anywhere.
+    Classic { alpha: f32 },
+}
+
+impl PairScheme {
+    /// The interface state of a pair at distance `r` for smoothing length `h`.
+    #[inline(always)]
+    pub fn solve(
+        &self,
+        riemann: &RiemannOptions,
+        l: &SideState,
+        r: &SideState,
+        dist: f32,
+        h: f32,
+    ) -> Interface {
+        match *self {
+            PairScheme::Riemann => riemann.solve(l, r),
+            PairScheme::Classic { alpha } => {
+                // v_ij·r_ij = −r (U_L − U_R) with r_ij = r_i − r_j = −r e.
+                let vr = -dist * (l.u - r.u);
+                let p_av = if vr < 0.0 {
+                    let mu = h * vr / (dist * dist + 0.01 * h * h);
+                    let rho_bar = 0.5 * (l.rho + r.rho);
+                    let pi = -alpha * 0.5 * (l.c + r.c) * mu / rho_bar;
+                    // −m_j Π ∇W written as the −(2/ρ_i) V_j p ∇W of the momentum equation.
+                    0.5 * l.rho * r.rho * pi
+                } else {
+                    0.0
+                };
+                Interface {
+                    u_star: 0.5 * (l.u + r.u),
+                    p_star: 0.5 * (l.p + r.p) + p_av,
+                }
+            }
+        }
+    }
+}
+
 /// One side of a pair problem, already projected on e.
 #[derive(Clone, Copy, Debug)]
 pub struct SideState {
@@ -160,6 +206,32 @@ mod tests {
                 .p_star
                 < 200.0
         );
+    }
+
+    #[test]
+    fn classic_scheme_adds_artificial_viscosity_only_for_approaching_pairs() {
+        let classic = PairScheme::Classic { alpha: 0.1 };
+        let o = RiemannOptions::default();
+        let (h, r) = (0.013, 0.01);
+        let apart = classic.solve(
+            &o,
+            &side(1000.0, 100.0, -0.5),
+            &side(1000.0, 300.0, 0.5),
+            r,
+            h,
+        );
+        assert_eq!(apart.p_star, 200.0);
+        assert_eq!(apart.u_star, 0.0);
+        let closing = classic.solve(
+            &o,
+            &side(1000.0, 100.0, 0.5),
+            &side(1000.0, 300.0, -0.5),
+            r,
+            h,
+        );
+        assert!(closing.p_star > 200.0);
+        // No pressure-jump term in u*: the classic scheme has no Riemann dissipation.
+        assert_eq!(closing.u_star, 0.0);
     }
 
     #[test]

@@ -2,7 +2,7 @@
 
 use super::eos::Eos;
 use super::kernel::Kernel;
-use super::riemann::RiemannOptions;
+use super::riemann::{PairScheme, RiemannOptions};
 use super::vector::Vect;
 
 /// Motion of a solid body, as the fluid–wall Riemann state needs it.
@@ -29,6 +29,8 @@ pub struct Scheme<const D: usize> {
     pub kernel: Kernel,
     pub eos: Eos,
     pub riemann: RiemannOptions,
+    /// Riemann-SPH or the classic WCSPH baseline.
+    pub pair_scheme: PairScheme,
     /// Gravity when the scene names it, zero otherwise (it also enters the wall pressure).
     pub gravity: Vect<D>,
     /// Dynamic viscosity μ (only read by the viscosity stage).

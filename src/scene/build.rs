@@ -171,6 +171,7 @@ pub fn scheme<const D: usize>(s: &SceneSpec, solids: &[SolidInfo<D>]) -> Scheme<
             c0: dr.c0,
         },
         riemann: s.riemann,
+        pair_scheme: s.scheme,
         gravity,
         viscosity: if s.effects.contains(&Effect::Viscosity) {
             s.fluid.viscosity as f32

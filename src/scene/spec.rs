@@ -3,7 +3,7 @@
 
 use crate::core::eos::EquationOfState;
 use crate::core::kernel::KernelKind;
-use crate::core::riemann::RiemannOptions;
+use crate::core::riemann::{PairScheme, RiemannOptions};
 use serde::{Deserialize, Serialize};
 
 /// A complete simulation case. (Not called `Scene`: that name is bevy's.)
@@ -29,6 +29,9 @@ pub struct SceneSpec {
     /// Optional physics; anything not listed is not scheduled at all.
     #[serde(default)]
     pub effects: Vec<Effect>,
+    /// `Riemann` (default) or the `Classic(alpha: ..)` WCSPH baseline with artificial viscosity.
+    #[serde(default)]
+    pub scheme: PairScheme,
     #[serde(default)]
     pub riemann: RiemannOptions,
     #[serde(default)]

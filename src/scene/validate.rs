@@ -173,6 +173,14 @@ pub fn validate(s: &SceneSpec) -> Check {
             ));
         }
     }
+    if let crate::core::riemann::PairScheme::Classic { alpha } = s.scheme
+        && !(alpha.is_finite() && alpha >= 0.0)
+    {
+        return Err(FieldError::new(
+            "scheme.Classic.alpha",
+            format!("must be zero or positive, got {alpha}"),
+        ));
+    }
     positive("cfl.advection", s.cfl.advection)?;
     positive("cfl.acoustic", s.cfl.acoustic)?;
     positive("cfl.viscous", s.cfl.viscous)?;
