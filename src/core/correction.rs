@@ -65,8 +65,3 @@ pub fn update_correction<const D: usize>(parts: &mut Particles<D>, list: &Neighb
     parts.correction = out;
     list.pair_count() as u64
 }
-
-/// Resets every B_i to the identity (correction switched off).
-pub fn clear_correction<const D: usize>(parts: &mut Particles<D>) {
-    parts.correction.iter_mut().for_each(|b| *b = Mat::IDENTITY);
-}

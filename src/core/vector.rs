@@ -30,13 +30,6 @@ impl<const D: usize> Vect<D> {
         Self(out)
     }
 
-    /// Unit vector along `axis`.
-    pub fn axis(axis: usize) -> Self {
-        let mut out = [0.0; D];
-        out[axis] = 1.0;
-        Self(out)
-    }
-
     #[inline]
     pub fn dot(self, o: Self) -> f32 {
         let mut s = 0.0;

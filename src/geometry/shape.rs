@@ -55,26 +55,6 @@ impl<const D: usize> SolidShape<D> {
         }
     }
 
-    /// The same shape moved by `offset`.
-    pub fn translated(&self, offset: Vect<D>) -> Self {
-        match self {
-            SolidShape::Box { min, max } => SolidShape::Box {
-                min: *min + offset,
-                max: *max + offset,
-            },
-            SolidShape::Ball { center, radius } => SolidShape::Ball {
-                center: *center + offset,
-                radius: *radius,
-            },
-            SolidShape::Polygon { vertices } => SolidShape::Polygon {
-                vertices: vertices
-                    .iter()
-                    .map(|v| [v[0] + offset[0], v[1] + offset[1]])
-                    .collect(),
-            },
-        }
-    }
-
     /// Lattice points of spacing about `dx` inside the shape and within `thickness` of its
     /// surface: enough layers of dummy particles to fill a fluid particle's kernel support.
     ///
