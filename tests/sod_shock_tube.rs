@@ -7,7 +7,7 @@
 //! Total energy (kinetic + internal) must be conserved to 0.5% (measured 0.2%).
 
 mod common;
-use sluice::reference::exact_riemann::{ExactRiemann, Primitive};
+use sluice::reference::exact_riemann::ExactRiemann;
 use sluice::sim::SphState;
 
 #[test]
@@ -15,19 +15,7 @@ fn sod_shock_tube_matches_the_exact_solution() {
     let scene = common::scene("sod_shock_tube_1d.ron", &[]);
     let app = common::run(scene, None, |_| {});
     let st = app.world().resource::<SphState<1>>();
-    let exact = ExactRiemann::new(
-        Primitive {
-            rho: 1.0,
-            u: 0.0,
-            p: 1.0,
-        },
-        Primitive {
-            rho: 0.125,
-            u: 0.0,
-            p: 0.1,
-        },
-        1.4,
-    );
+    let exact = ExactRiemann::sod();
     let p = &st.particles;
     let (mut e_rho, mut e_u, mut e_p, mut n) = (0.0, 0.0, 0.0, 0);
     for i in 0..p.len() {

@@ -72,6 +72,23 @@ impl ExactRiemann {
         }
     }
 
+    /// Sod's problem: (ρ, u, p) = (1, 0, 1) | (0.125, 0, 0.1), γ = 1.4.
+    pub fn sod() -> Self {
+        Self::new(
+            Primitive {
+                rho: 1.0,
+                u: 0.0,
+                p: 1.0,
+            },
+            Primitive {
+                rho: 0.125,
+                u: 0.0,
+                p: 0.1,
+            },
+            1.4,
+        )
+    }
+
     /// The state at similarity coordinate s = (x − x0)/t.
     pub fn sample(&self, s: f64) -> Primitive {
         let g = self.gamma;
@@ -129,19 +146,7 @@ mod tests {
 
     #[test]
     fn sod_star_state_matches_toro_table_4_3() {
-        let r = ExactRiemann::new(
-            Primitive {
-                rho: 1.0,
-                u: 0.0,
-                p: 1.0,
-            },
-            Primitive {
-                rho: 0.125,
-                u: 0.0,
-                p: 0.1,
-            },
-            1.4,
-        );
+        let r = ExactRiemann::sod();
         assert!((r.p_star - 0.30313).abs() < 1e-5, "p* = {}", r.p_star);
         assert!((r.u_star - 0.92745).abs() < 1e-5, "u* = {}", r.u_star);
         // Star densities either side of the contact.
