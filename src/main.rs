@@ -12,7 +12,9 @@ fn main() {
             // No arguments: the default scene, headless until the window front end lands; like
             // `run`, it refuses to overwrite earlier results without --force.
             let args = run::RunArgs {
-                scene: DEFAULT_SCENE.into(),
+                scene: Some(DEFAULT_SCENE.into()),
+                checkpoint_every: None,
+                resume: None,
                 headless: false,
                 until: None,
                 out: None,

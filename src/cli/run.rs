@@ -1,6 +1,7 @@
 //! `sluice run SCENE`: a headless run with a progress bar, frames, probes and a summary.
 
 use crate::output::ExportPlugin;
+use crate::output::checkpoint;
 use crate::output::export::{ExportLog, write_final_outputs};
 use crate::scene::{FrameFormat, SceneSpec, load_scene};
 use crate::sim::{SimClock, SimStatus, headless_app, run_headless};
@@ -13,8 +14,15 @@ use std::time::Instant;
 
 #[derive(Args, Debug, Clone)]
 pub struct RunArgs {
-    /// Scene file (RON).
-    pub scene: PathBuf,
+    /// Scene file (RON); not needed with --resume.
+    #[arg(required_unless_present = "resume")]
+    pub scene: Option<PathBuf>,
+    /// Write a checkpoint (DIR/checkpoint.bin, atomically) every T simulated seconds.
+    #[arg(long, value_name = "T")]
+    pub checkpoint_every: Option<f64>,
+    /// Continue the run whose output directory is DIR from its last checkpoint.
+    #[arg(long, value_name = "DIR", conflicts_with_all = ["overrides", "out"])]
+    pub resume: Option<PathBuf>,
     /// Run without a window (the only mode this build has; accepted for scripts).
     #[arg(long)]
     pub headless: bool,
@@ -43,7 +51,30 @@ pub struct RunArgs {
 
 /// Runs `args`; returns the process exit code.
 pub fn run(args: &RunArgs) -> i32 {
-    let mut scene = match load_scene(&args.scene, &args.overrides) {
+    if let Some(dir) = &args.resume {
+        return match checkpoint::read(dir) {
+            Ok(ck) => match ck.scene.dimension {
+                1 => run_dim::<1>(ck.scene.clone(), dir, args, Some(ck)),
+                2 => run_dim::<2>(ck.scene.clone(), dir, args, Some(ck)),
+                _ => run_dim::<3>(ck.scene.clone(), dir, args, Some(ck)),
+            },
+            Err(e) => {
+                eprintln!("error: {e}");
+                2
+            }
+        };
+    }
+    if let Some(t) = args.checkpoint_every
+        && !(t.is_finite() && t > 0.0)
+    {
+        eprintln!("error: --checkpoint-every must be a positive time, got {t}");
+        return 2;
+    }
+    let Some(scene_path) = args.scene.as_deref() else {
+        eprintln!("error: give a scene file, or --resume DIR");
+        return 2;
+    };
+    let mut scene = match load_scene(scene_path, &args.overrides) {
         Ok(s) => s,
         Err(e) => {
             eprintln!("error: {e}");
@@ -61,15 +92,15 @@ pub fn run(args: &RunArgs) -> i32 {
     let out = args
         .out
         .clone()
-        .unwrap_or_else(|| super::default_out_dir(&args.scene));
+        .unwrap_or_else(|| super::default_out_dir(scene_path));
     if let Err(msg) = prepare_out_dir(&out, args.force) {
         eprintln!("error: {msg}");
         return 2;
     }
     match scene.dimension {
-        1 => run_dim::<1>(scene, &out, args),
-        2 => run_dim::<2>(scene, &out, args),
-        _ => run_dim::<3>(scene, &out, args),
+        1 => run_dim::<1>(scene, &out, args, None),
+        2 => run_dim::<2>(scene, &out, args, None),
+        _ => run_dim::<3>(scene, &out, args, None),
     }
 }
 
@@ -93,7 +124,8 @@ fn prepare_out_dir(out: &Path, force: bool) -> Result<(), String> {
             let name = entry.file_name().to_string_lossy().into_owned();
             let ours = (name.starts_with("frame_") || name.starts_with("probe_"))
                 || name == "particles.pvd"
-                || name == "summary.json";
+                || name == "summary.json"
+                || name == checkpoint::FILE;
             if ours {
                 std::fs::remove_file(entry.path())
                     .map_err(|e| format!("cannot remove {name}: {e}"))?;
@@ -119,8 +151,13 @@ fn progress_bar(quiet: bool) -> Option<ProgressBar> {
     Some(bar)
 }
 
-fn run_dim<const D: usize>(scene: SceneSpec, out: &Path, args: &RunArgs) -> i32 {
-    let end = args
+fn run_dim<const D: usize>(
+    scene: SceneSpec,
+    out: &Path,
+    args: &RunArgs,
+    resume: Option<checkpoint::Checkpoint>,
+) -> i32 {
+    let mut end = args
         .until
         .map(|u| u.min(scene.end_time))
         .unwrap_or(scene.end_time);
@@ -132,6 +169,15 @@ fn run_dim<const D: usize>(scene: SceneSpec, out: &Path, args: &RunArgs) -> i32 
         format,
     });
     crate::sim::app::ready(&mut app);
+    if let Some(ck) = resume {
+        if let Err(e) = ck.restore::<D>(app.world_mut()) {
+            eprintln!("error: cannot resume: {e}");
+            return 2;
+        }
+        // The run continues to where the interrupted one was going.
+        let saved_end = app.world().resource::<SimClock>().end_time;
+        end = args.until.map(|u| u.min(saved_end)).unwrap_or(saved_end);
+    }
     let n = app
         .world()
         .resource::<crate::sim::SphState<D>>()
@@ -147,7 +193,24 @@ fn run_dim<const D: usize>(scene: SceneSpec, out: &Path, args: &RunArgs) -> i32 
     let tty = std::io::stderr().is_terminal();
     let start = Instant::now();
     let mut last_line = Instant::now();
+    let mut next_checkpoint = args.checkpoint_every.map(|every| {
+        let t = app.world().resource::<SimClock>().time;
+        (t / every).floor() * every + every
+    });
+    let mut checkpoint_error = None;
     let status = run_headless(&mut app, Some(end), |app| {
+        let t = app.world().resource::<SimClock>().time;
+        if let (Some(next), Some(every)) = (next_checkpoint.as_mut(), args.checkpoint_every)
+            && t >= *next
+        {
+            if let Err(e) = checkpoint::write::<D>(app.world_mut(), out) {
+                checkpoint_error.get_or_insert(format!(
+                    "cannot write a checkpoint into {}: {e}",
+                    out.display()
+                ));
+            }
+            *next = (t / every).floor() * every + every;
+        }
         let clock = app.world().resource::<SimClock>();
         let wall = start.elapsed().as_secs_f64();
         let rate = clock.particle_steps as f64 / wall.max(1e-9);
@@ -181,7 +244,7 @@ fn run_dim<const D: usize>(scene: SceneSpec, out: &Path, args: &RunArgs) -> i32 
             return 1;
         }
     };
-    if let Some(e) = export_error {
+    if let Some(e) = export_error.or(checkpoint_error) {
         eprintln!("error: {e}");
         return 1;
     }

@@ -112,6 +112,8 @@ pub struct Summary {
     pub energy_drift: Option<f64>,
     pub stage_share: std::collections::BTreeMap<String, f64>,
     pub frames: usize,
+    /// Hash of the final particle state (equal hashes: bitwise-identical runs).
+    pub state_hash: String,
 }
 
 /// Builds the summary of the app's current state.
@@ -164,6 +166,7 @@ pub fn summary<const D: usize>(world: &World, wall_time_s: f64) -> Summary {
             .get_resource::<ExportLog>()
             .map(|l| l.frames.len())
             .unwrap_or(0),
+        state_hash: format!("{:016x}", super::checkpoint::state_hash(st)),
     }
 }
 

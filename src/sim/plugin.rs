@@ -153,7 +153,12 @@ impl<const D: usize> Plugin for SphCorePlugin<D> {
             .add_systems(Startup, spawn_entities::<D>)
             .add_systems(
                 PostStartup,
-                (sample_probes::<D>, record_initial_energy::<D>),
+                (
+                    crate::output::checkpoint::refill_probes,
+                    sample_probes::<D>,
+                    record_initial_energy::<D>,
+                )
+                    .chain(),
             )
             .add_systems(
                 FixedUpdate,

@@ -182,7 +182,10 @@ pub fn guard<const D: usize>(
 }
 
 /// PostStartup: remember the initial total energy for the drift diagnostic.
+/// A run resumed from a checkpoint keeps the energy of its original start.
 pub fn record_initial_energy<const D: usize>(mut st: ResMut<SphState<D>>) {
-    let e = crate::sim::probes::energy(&st.particles, &st.scheme);
-    st.initial_energy = Some(e.iter().sum());
+    if st.initial_energy.is_none() {
+        let e = crate::sim::probes::energy(&st.particles, &st.scheme);
+        st.initial_energy = Some(e.iter().sum());
+    }
 }

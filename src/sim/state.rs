@@ -26,7 +26,7 @@ pub struct SphState<const D: usize> {
 }
 
 /// Simulated time and step counts.
-#[derive(Resource, Default, Clone, Debug)]
+#[derive(Resource, Default, Clone, Debug, serde::Serialize, serde::Deserialize)]
 pub struct SimClock {
     pub time: f64,
     pub end_time: f64,
