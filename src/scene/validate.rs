@@ -269,6 +269,29 @@ pub fn validate(s: &SceneSpec) -> Check {
         ));
     }
     let mut estimate = 0.0;
+    if let Some(t) = &s.tank {
+        // Wall particles: the shell of `layers` spacings around the tank. Building them walks the
+        // whole lattice box, so that box is bounded too.
+        let layers = s
+            .wall_layers
+            .unwrap_or((2.0 * s.smoothing_ratio).ceil() as usize) as f64;
+        let inner: f64 = (0..d)
+            .map(|a| ((t.max[a] - t.min[a]) / dx).round())
+            .product();
+        let outer: f64 = (0..d)
+            .map(|a| ((t.max[a] - t.min[a]) / dx).round() + 2.0 * layers)
+            .product();
+        estimate += outer - inner;
+        if outer > 20.0 * MAX_PARTICLES {
+            return Err(FieldError::new(
+                "particle_spacing",
+                format!(
+                    "the tank spans about {outer:.3e} lattice points at this spacing, which exceeds the limit of {:.0e}; use a larger spacing",
+                    20.0 * MAX_PARTICLES
+                ),
+            ));
+        }
+    }
     for (k, b) in s.fluid_blocks.iter().enumerate() {
         let f = format!("fluid_blocks[{k}]");
         ordered_box(&f, &b.min, &b.max, d)?;
@@ -289,6 +312,16 @@ pub fn validate(s: &SceneSpec) -> Check {
             count *= n;
         }
         estimate += count;
+        // Refuse before anything scans or allocates per particle.
+        if estimate > MAX_PARTICLES {
+            return Err(FieldError::new(
+                "particle_spacing",
+                format!(
+                    "about {estimate:.3e} particles (~{:.1} GiB) exceeds the limit of {MAX_PARTICLES:.0e}; use a larger spacing",
+                    estimate * BYTES_PER_PARTICLE / (1u64 << 30) as f64
+                ),
+            ));
+        }
         if let Some(t) = &s.tank {
             let tol = 1e-6 * dx;
             if (0..d).any(|a| b.min[a] < t.min[a] - tol || b.max[a] > t.max[a] + tol) {
@@ -325,15 +358,6 @@ pub fn validate(s: &SceneSpec) -> Check {
                 ));
             }
         }
-    }
-    if estimate > MAX_PARTICLES {
-        return Err(FieldError::new(
-            "particle_spacing",
-            format!(
-                "about {estimate:.3e} fluid particles (~{:.1} GiB) exceeds the limit of {MAX_PARTICLES:.0e}; use a larger spacing",
-                estimate * BYTES_PER_PARTICLE / (1u64 << 30) as f64
-            ),
-        ));
     }
     let mut names = std::collections::HashSet::new();
     for (k, p) in s.probes.iter().enumerate() {
