@@ -3,6 +3,7 @@
 //! `--until` and `--format`, and does not overwrite earlier results without `--force`.
 //! Shipped scenes also survive a round trip through `to_ron`.
 
+mod common;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -162,18 +163,8 @@ fn csv_frames_carry_every_particle_and_gas_energy() {
 
 #[test]
 fn shipped_scenes_round_trip_through_ron() {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes");
-    let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
-        .unwrap()
-        .flatten()
-        .map(|e| e.path())
-        .collect();
-    files.push(dir.join("bench/dambreak_val2d.ron"));
     let mut n = 0;
-    for f in files
-        .iter()
-        .filter(|f| f.extension().is_some_and(|e| e == "ron"))
-    {
+    for f in &common::shipped_scene_paths() {
         let scene = sluice::scene::load_scene(f, &[]).unwrap_or_else(|e| panic!("{e}"));
         let again = sluice::scene::parse_scene(&sluice::scene::to_ron(&scene), f, &[]).unwrap();
         assert_eq!(scene, again, "{}", f.display());

@@ -4,7 +4,6 @@
 
 mod common;
 use sluice::sim::{SphState, headless_app, run_headless};
-use std::hash::{Hash, Hasher};
 
 fn state_hash(threads: usize) -> (u64, u64) {
     let scene = common::scene("dam_break_obstacle_2d.ron", &["particle_spacing=0.008"]);
@@ -16,21 +15,8 @@ fn state_hash(threads: usize) -> (u64, u64) {
         let mut app = headless_app(scene, Some(threads));
         run_headless(&mut app, Some(0.1), |_| {});
         let st = app.world().resource::<SphState<2>>();
-        let p = &st.particles;
-        let mut h = std::collections::hash_map::DefaultHasher::new();
-        for i in 0..p.len() {
-            p.id[i].hash(&mut h);
-            for v in p.pos[i]
-                .0
-                .iter()
-                .chain(p.vel[i].0.iter())
-                .chain([p.rho[i], p.p[i]].iter())
-            {
-                v.to_bits().hash(&mut h);
-            }
-        }
         (
-            h.finish(),
+            sluice::output::checkpoint::state_hash(st),
             app.world()
                 .resource::<sluice::sim::SimClock>()
                 .acoustic_steps,

@@ -1,21 +1,14 @@
 //! Contract: the scene loader never panics. Random mutations of every shipped scene (byte edits,
 //! deletions, insertions, truncation) and random `--set` values end in Ok or in an error value.
 
+mod common;
 use proptest::prelude::*;
 use sluice::scene::parse_scene;
 use std::path::Path;
 
 fn shipped() -> Vec<String> {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes");
-    let mut files: Vec<_> = std::fs::read_dir(&dir)
-        .unwrap()
-        .flatten()
-        .map(|e| e.path())
-        .collect();
-    files.push(dir.join("bench/dambreak_val2d.ron"));
-    files
+    common::shipped_scene_paths()
         .iter()
-        .filter(|f| f.extension().is_some_and(|e| e == "ron"))
         .map(|f| std::fs::read_to_string(f).unwrap())
         .collect()
 }

@@ -25,3 +25,17 @@ pub fn run(scene: SceneSpec, until: Option<f64>, each: impl FnMut(&mut App)) -> 
     }
     app
 }
+
+/// Paths of every shipped scene (`scenes/*.ron` and the benchmark scene).
+pub fn shipped_scene_paths() -> Vec<std::path::PathBuf> {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes");
+    let mut files: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .flatten()
+        .map(|e| e.path())
+        .collect();
+    files.push(dir.join("bench/dambreak_val2d.ron"));
+    files.retain(|f| f.extension().is_some_and(|e| e == "ron"));
+    files.sort();
+    files
+}
