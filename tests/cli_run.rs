@@ -101,31 +101,27 @@ fn a_headless_run_writes_frames_probes_and_summary() {
     let energy = std::fs::read_to_string(out.join("probe_energy.csv")).unwrap();
     assert!(energy.starts_with("time_s,kinetic_j,potential_j,internal_j,total_j\n"));
     // Same directory again: refused without --force, accepted with it.
-    let (code, err) = sluice(&[
-        "run",
-        "scenes/hydrostatic_2d.ron",
-        "--headless",
-        "--until",
-        "0.01",
-        "--set",
-        "particle_spacing=0.05",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
+    let rerun = |force: bool| {
+        let mut args = vec![
+            "run",
+            "scenes/hydrostatic_2d.ron",
+            "--headless",
+            "--until",
+            "0.01",
+            "--set",
+            "particle_spacing=0.05",
+            "--out",
+            out.to_str().unwrap(),
+        ];
+        if force {
+            args.push("--force");
+        }
+        sluice(&args)
+    };
+    let (code, err) = rerun(false);
     assert_eq!(code, 2);
     assert!(err.contains("--force"), "{err}");
-    let (code, err) = sluice(&[
-        "run",
-        "scenes/hydrostatic_2d.ron",
-        "--headless",
-        "--until",
-        "0.01",
-        "--set",
-        "particle_spacing=0.05",
-        "--out",
-        out.to_str().unwrap(),
-        "--force",
-    ]);
+    let (code, err) = rerun(true);
     assert_eq!(code, 0, "{err}");
     assert!(
         !out.join("frame_00002.vtu").exists(),

@@ -9,7 +9,7 @@
 
 mod common;
 use sluice::reference::martin_moyce::{relative_errors, surge_front_table};
-use sluice::sim::probes::{Probe, ProbeSeries};
+use sluice::sim::probes::scaled_series;
 
 #[test]
 fn surge_front_follows_martin_and_moyce() {
@@ -17,18 +17,7 @@ fn surge_front_follows_martin_and_moyce() {
     let a: f64 = 1.0;
     let t_scale = (2.0 * 9.81 / a).sqrt();
     let mut app = common::run(scene, Some(2.6 / t_scale), |_| {});
-    let world = app.world_mut();
-    let mut q = world.query::<(&Probe, &ProbeSeries)>();
-    let (_, series) = q
-        .iter(world)
-        .find(|(p, _)| p.spec.name() == "front")
-        .expect("front probe");
-    let sim: Vec<(f64, f64)> = series
-        .times
-        .iter()
-        .zip(&series.rows)
-        .map(|(t, r)| (t * t_scale, r[0] / a))
-        .collect();
+    let sim = scaled_series(app.world_mut(), "front", t_scale, 1.0 / a).expect("front probe");
     let table = surge_front_table(include_str!("data/mm1952_surge_front.csv"));
     let errors = relative_errors(&sim, &table, 2.5);
     assert!(

@@ -13,7 +13,7 @@
 mod common;
 use sluice::reference::martin_moyce::{interpolate, surge_front_table};
 use sluice::sim::SphState;
-use sluice::sim::probes::{Probe, ProbeSeries};
+use sluice::sim::probes::scaled_series;
 
 fn front_error(overrides: &[&str]) -> f64 {
     let mut o = vec!["particle_spacing=0.05"];
@@ -32,17 +32,7 @@ fn front_error(overrides: &[&str]) -> f64 {
         .map(|(r, _)| ((r - 1000.0) / 1000.0).abs())
         .fold(0.0f32, f32::max);
     assert!(dev < 0.3, "{overrides:?}: density deviation {dev}");
-    let mut q = world.query::<(&Probe, &ProbeSeries)>();
-    let (_, series) = q
-        .iter(world)
-        .find(|(p, _)| p.spec.name() == "front")
-        .unwrap();
-    let sim: Vec<(f64, f64)> = series
-        .times
-        .iter()
-        .zip(&series.rows)
-        .map(|(t, r)| (t * t_scale, r[0]))
-        .collect();
+    let sim = scaled_series(world, "front", t_scale, 1.0).expect("front probe");
     let table = surge_front_table(include_str!("data/mm1952_surge_front.csv"));
     let (t, z) = table
         .iter()

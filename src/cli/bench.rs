@@ -127,18 +127,8 @@ fn measure<const D: usize>(
     let surge_front_max_error = match length {
         Length::Steps => None,
         Length::ToMartinMoyce => {
-            let world = app.world_mut();
-            let mut q = world.query::<&crate::sim::probes::ProbeSeries>();
-            let front = q
-                .iter(world)
-                .find(|s| s.columns == ["front_m"])
+            let sim = crate::sim::probes::scaled_series(app.world_mut(), "front", t_scale, 1.0)
                 .expect("the case has a surge-front probe");
-            let sim: Vec<(f64, f64)> = front
-                .times
-                .iter()
-                .zip(&front.rows)
-                .map(|(t, r)| (t * t_scale, r[0]))
-                .collect();
             let table = surge_front_table(MM_TABLE);
             Some(
                 relative_errors(&sim, &table, 2.5)

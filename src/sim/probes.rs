@@ -200,3 +200,23 @@ pub fn sample<const D: usize>(st: &SphState<D>, spec: &ProbeSpec) -> Vec<f64> {
         }
     }
 }
+
+/// The first column of the probe called `name` against time, both scaled (e.g. to a reference's
+/// non-dimensional units); `None` if the scene has no such probe.
+pub fn scaled_series(
+    world: &mut World,
+    name: &str,
+    t_scale: f64,
+    value_scale: f64,
+) -> Option<Vec<(f64, f64)>> {
+    let mut q = world.query::<(&Probe, &ProbeSeries)>();
+    let (_, series) = q.iter(world).find(|(p, _)| p.spec.name() == name)?;
+    Some(
+        series
+            .times
+            .iter()
+            .zip(&series.rows)
+            .map(|(t, r)| (t * t_scale, r[0] * value_scale))
+            .collect(),
+    )
+}
