@@ -7,8 +7,11 @@
 
 pub mod cli;
 pub mod core;
+#[cfg(feature = "gui")]
+pub mod gui;
 pub mod geometry;
 pub mod output;
 pub mod reference;
 pub mod scene;
+pub mod sandbox;
 pub mod sim;

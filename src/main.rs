@@ -9,13 +9,15 @@ fn main() {
         Some(Command::Run(args)) => run::run(&args),
         Some(Command::Bench(args)) => bench::bench(&args),
         None => {
-            // No arguments: the default scene, headless until the window front end lands; like
-            // `run`, it refuses to overwrite earlier results without --force.
+            // No arguments: the default scene in the window (headless in a build without one,
+            // where, like `run`, it refuses to overwrite earlier results without --force).
             let args = run::RunArgs {
                 scene: Some(DEFAULT_SCENE.into()),
                 checkpoint_every: None,
                 resume: None,
                 headless: false,
+                frames: None,
+                screenshot: None,
                 until: None,
                 out: None,
                 overrides: vec![],

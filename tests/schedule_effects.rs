@@ -3,24 +3,10 @@
 //! without viscosity does less work per step, shown by the pair-evaluation counters (not a timer).
 
 mod common;
-use bevy::ecs::schedule::{ScheduleLabel, Schedules};
 use bevy::prelude::*;
 use sluice::scene::Effect;
 use sluice::sim::effects::systems_of;
-use sluice::sim::{AcousticSchedule, WorkCounters, headless_app};
-
-/// Names of every system in FixedUpdate and the acoustic sub-step schedule.
-fn system_names(app: &App) -> Vec<String> {
-    let schedules = app.world().resource::<Schedules>();
-    let mut names = Vec::new();
-    for label in [FixedUpdate.intern(), AcousticSchedule.intern()] {
-        let schedule = schedules.get(label).expect("schedule exists");
-        for (_, system) in schedule.systems().expect("schedule ran") {
-            names.push(system.name().as_string());
-        }
-    }
-    names
-}
+use sluice::sim::{WorkCounters, headless_app};
 
 fn app_for(effects: &str) -> App {
     let scene = common::scene(
@@ -51,7 +37,7 @@ fn unnamed_effects_have_no_systems_in_the_schedule() {
         ),
         (&bare, vec![Effect::Gravity]),
     ] {
-        let names = system_names(app);
+        let names = common::system_names(app);
         assert!(
             names.iter().any(|n| n.contains("riemann_momentum")),
             "core systems present: {names:?}"

@@ -23,9 +23,15 @@ pub struct RunArgs {
     /// Continue the run whose output directory is DIR from its last checkpoint.
     #[arg(long, value_name = "DIR", conflicts_with_all = ["overrides", "out"])]
     pub resume: Option<PathBuf>,
-    /// Run without a window (the only mode this build has; accepted for scripts).
+    /// Run without a window: write frames, probes and a summary to --out (CI, batch runs).
     #[arg(long)]
     pub headless: bool,
+    /// Window: run this many frames, then exit (with --screenshot: after saving it).
+    #[arg(long, conflicts_with = "headless")]
+    pub frames: Option<u32>,
+    /// Window: save a screenshot (PNG) after --frames frames.
+    #[arg(long, value_name = "FILE.png", requires = "frames", conflicts_with = "headless")]
+    pub screenshot: Option<PathBuf>,
     /// Stop at this simulated time [s] instead of the scene's end_time.
     #[arg(long)]
     pub until: Option<f64>,
@@ -84,10 +90,19 @@ pub fn run(args: &RunArgs) -> i32 {
     if let Some(f) = args.format {
         scene.output.format = f;
     }
-    if !args.headless && cfg!(feature = "gui") {
-        eprintln!(
-            "note: the window front end is not part of this build yet; running headless (pass --headless to silence this)"
-        );
+    if !args.headless {
+        #[cfg(feature = "gui")]
+        return run_window(scene, scene_path, args);
+        #[cfg(not(feature = "gui"))]
+        {
+            if args.frames.is_some() || args.screenshot.is_some() {
+                eprintln!("error: --frames and --screenshot need the window, and this build has none (built without the `gui` feature)");
+                return 2;
+            }
+            eprintln!(
+                "note: this build has no window (built without the `gui` feature); running headless"
+            );
+        }
     }
     let out = args
         .out
@@ -102,6 +117,25 @@ pub fn run(args: &RunArgs) -> i32 {
         2 => run_dim::<2>(scene, &out, args, None),
         _ => run_dim::<3>(scene, &out, args, None),
     }
+}
+
+/// Opens the window on `scene`, or says in one line why it cannot and how to run headless.
+#[cfg(feature = "gui")]
+fn run_window(scene: SceneSpec, scene_path: &Path, args: &RunArgs) -> i32 {
+    if let Some(why) = crate::gui::no_display_reason() {
+        eprintln!(
+            "sluice: cannot open a window: {why}; without one: sluice run {} --headless",
+            scene_path.display()
+        );
+        return 1;
+    }
+    crate::gui::run_window(crate::gui::WindowOptions {
+        scene,
+        path: Some(scene_path.to_owned()),
+        threads: args.threads,
+        frames: args.frames,
+        screenshot: args.screenshot.clone(),
+    })
 }
 
 /// Refuses to mix results: an existing, non-empty directory needs --force, which then removes the

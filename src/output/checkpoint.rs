@@ -43,6 +43,12 @@ fn put(out: &mut Vec<u8>, v: f32) {
 
 /// Writes the app's state to `dir/checkpoint.bin` (atomically).
 pub fn write<const D: usize>(world: &mut World, dir: &Path) -> std::io::Result<()> {
+    write_atomic(&dir.join(FILE), &encode::<D>(world)?)
+}
+
+/// The app's state as checkpoint bytes (the sandbox keeps them in memory to carry a running
+/// simulation across a rebuild of its schedule).
+pub fn encode<const D: usize>(world: &mut World) -> std::io::Result<Vec<u8>> {
     let mut q = world.query::<(&Probe, &ProbeSeries)>();
     let probes = q
         .iter(world)
@@ -93,7 +99,7 @@ pub fn write<const D: usize>(world: &mut World, dir: &Path) -> std::io::Result<(
         out.extend_from_slice(&kind.to_le_bytes());
         out.extend_from_slice(&p.id[i].to_le_bytes());
     }
-    write_atomic(&dir.join(FILE), &out)
+    Ok(out)
 }
 
 /// A checkpoint read back: the scene to rebuild the app from, and the state to put into it.
@@ -107,6 +113,11 @@ pub struct Checkpoint {
 pub fn read(dir: &Path) -> Result<Checkpoint, String> {
     let path = dir.join(FILE);
     let bytes = std::fs::read(&path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+    decode(bytes, &path)
+}
+
+/// Checkpoint bytes read back; `path` names their origin in messages.
+pub fn decode(bytes: Vec<u8>, path: &Path) -> Result<Checkpoint, String> {
     if bytes.len() < 16 || &bytes[..8] != MAGIC {
         return Err(format!("{} is not a Sluice checkpoint", path.display()));
     }

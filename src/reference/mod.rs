@@ -2,3 +2,4 @@
 
 pub mod exact_riemann;
 pub mod martin_moyce;
+pub mod table;

@@ -194,20 +194,71 @@ pub enum MotionSpec {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub enum ProbeSpec {
     /// Pressure interpolated from the fluid at a point (put it on a wall to get wall pressure).
-    Pressure { name: String, at: Vec<f64> },
+    Pressure {
+        name: String,
+        at: Vec<f64>,
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        reference: Option<ReferenceSpec>,
+    },
     /// Water height along the vertical line through `at` (horizontal coordinates: 1 in 2D, 2 in 3D).
-    WaterHeight { name: String, at: Vec<f64> },
+    WaterHeight {
+        name: String,
+        at: Vec<f64>,
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        reference: Option<ReferenceSpec>,
+    },
     /// Furthest fluid particle along `axis` (surge front), measured from the tank's `min` wall.
     SurgeFront {
         name: String,
         #[serde(default)]
         axis: usize,
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        reference: Option<ReferenceSpec>,
     },
     /// Total kinetic, potential (and internal, for gases) energy.
     Energy { name: String },
 }
 
+/// Measured data a probe is compared with (drawn over its live plot): a CSV file whose first
+/// column is time and whose `column` holds the value, both scaled into seconds and the probe's unit.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ReferenceSpec {
+    /// CSV path, relative to the project root (the scene folder's parent) or absolute.
+    pub file: String,
+    /// 0-based column of the value.
+    #[serde(default = "default_reference_column")]
+    pub column: usize,
+    /// Seconds per unit of the file's time column (e.g. √(H/g) for T = t·√(g/H)).
+    #[serde(default = "one")]
+    pub time_scale: f64,
+    /// Probe units per unit of the file's value (e.g. ρgH for p/(ρgH)).
+    #[serde(default = "one")]
+    pub value_scale: f64,
+    /// Legend text, e.g. "Buchner (2002)".
+    #[serde(default)]
+    pub label: String,
+}
+
+fn default_reference_column() -> usize {
+    1
+}
+
+fn one() -> f64 {
+    1.0
+}
+
 impl ProbeSpec {
+    /// The reference data the probe is compared with, if any.
+    pub fn reference(&self) -> Option<&ReferenceSpec> {
+        match self {
+            ProbeSpec::Pressure { reference, .. }
+            | ProbeSpec::WaterHeight { reference, .. }
+            | ProbeSpec::SurgeFront { reference, .. } => reference.as_ref(),
+            ProbeSpec::Energy { .. } => None,
+        }
+    }
+
     pub fn name(&self) -> &str {
         match self {
             ProbeSpec::Pressure { name, .. }

@@ -1,6 +1,7 @@
 //! Helpers shared by the integration tests: load a shipped scene, run it headless.
 #![allow(dead_code)]
 
+use bevy::ecs::schedule::{ScheduleLabel, Schedules};
 use bevy::prelude::*;
 use sluice::scene::{SceneSpec, load_scene};
 use sluice::sim::{SimStatus, headless_app, run_headless};
@@ -38,4 +39,17 @@ pub fn shipped_scene_paths() -> Vec<std::path::PathBuf> {
     files.retain(|f| f.extension().is_some_and(|e| e == "ron"));
     files.sort();
     files
+}
+
+/// Names of every system in FixedUpdate and the acoustic sub-step schedule.
+pub fn system_names(app: &App) -> Vec<String> {
+    let schedules = app.world().resource::<Schedules>();
+    let mut names = Vec::new();
+    for label in [FixedUpdate.intern(), sluice::sim::AcousticSchedule.intern()] {
+        let schedule = schedules.get(label).expect("schedule exists");
+        for (_, system) in schedule.systems().expect("schedule ran") {
+            names.push(system.name().as_string());
+        }
+    }
+    names
 }

@@ -1,0 +1,127 @@
+//! `--frames N [--screenshot FILE]`: run the window for N frames, save a screenshot through bevy,
+//! print the frame-time split (render thread vs simulation thread), and exit.
+
+use crate::sandbox::SimView;
+use bevy::prelude::*;
+use bevy::render::view::screenshot::{Screenshot, ScreenshotCaptured};
+use std::path::PathBuf;
+use std::time::Instant;
+
+pub struct CapturePlugin {
+    pub frames: u32,
+    pub screenshot: Option<PathBuf>,
+}
+
+#[derive(Resource)]
+struct Capture {
+    frames: u32,
+    screenshot: Option<PathBuf>,
+    count: u32,
+    /// Start of the timed frames (after the first few, which compile pipelines).
+    timed_from: Option<(Instant, u32)>,
+    requested_at: Option<u32>,
+    done: bool,
+    saved: Option<Result<PathBuf, String>>,
+}
+
+/// Frames not timed at the start: the first ones build render pipelines and fonts.
+const WARM_UP_FRAMES: u32 = 10;
+
+impl Plugin for CapturePlugin {
+    fn build(&self, app: &mut App) {
+        app.insert_resource(Capture {
+            frames: self.frames,
+            screenshot: self.screenshot.clone(),
+            count: 0,
+            timed_from: None,
+            requested_at: None,
+            done: false,
+            saved: None,
+        })
+        .add_observer(on_captured)
+        .add_systems(Last, count_frames);
+    }
+}
+
+fn on_captured(ev: On<ScreenshotCaptured>, mut cap: ResMut<Capture>) {
+    let Some(path) = cap.screenshot.clone() else {
+        return;
+    };
+    let result = ev
+        .image
+        .clone()
+        .try_into_dynamic()
+        .map_err(|e| e.to_string())
+        .and_then(|img| {
+            img.to_rgb8()
+                .save(&path)
+                .map_err(|e| format!("cannot write {}: {e}", path.display()))
+        })
+        .map(|()| path);
+    cap.saved = Some(result);
+}
+
+fn count_frames(
+    mut commands: Commands,
+    mut cap: ResMut<Capture>,
+    view: Res<SimView>,
+    mut exit: MessageWriter<AppExit>,
+) {
+    if cap.done {
+        return;
+    }
+    cap.count += 1;
+    if cap.count == WARM_UP_FRAMES.min(cap.frames) {
+        cap.timed_from = Some((Instant::now(), cap.count));
+    }
+    if cap.count >= cap.frames && cap.requested_at.is_none() {
+        cap.requested_at = Some(cap.count);
+        if cap.screenshot.is_some() {
+            commands.spawn(Screenshot::primary_window());
+        }
+    }
+    let Some(at) = cap.requested_at else { return };
+    let saved = cap.screenshot.is_none() || cap.saved.is_some();
+    // The read-back takes a few frames; give up after many.
+    let timed_out = cap.count > at + 600;
+    if !(saved || timed_out) {
+        return;
+    }
+    cap.done = true;
+    let (t0, f0) = cap.timed_from.unwrap_or((Instant::now(), cap.count));
+    let timed = (at - f0).max(1);
+    let frame_ms = 1e3 * t0.elapsed().as_secs_f64() / (cap.count - f0).max(1) as f64;
+    println!(
+        "window: {} frames, {:.1} ms per frame on the render thread ({:.1} fps over {timed} timed frames)",
+        at,
+        frame_ms,
+        1e3 / frame_ms
+    );
+    if let Some(f) = &view.frame {
+        let d = &f.diagnostics;
+        let step_ms: f64 = d.stage_ms.iter().sum();
+        println!(
+            "simulation: {} particles, t = {:.4} s, {} advection steps, {:.1} ms per step on the simulation thread, {:.3}x real time",
+            d.particles, f.time, f.advection_steps, step_ms, d.achieved_speed
+        );
+    } else {
+        println!("simulation: no frame received");
+    }
+    match cap.saved.take() {
+        Some(Ok(p)) => {
+            println!("screenshot: {}", p.display());
+            exit.write(AppExit::Success);
+        }
+        Some(Err(e)) => {
+            eprintln!("error: screenshot failed: {e}");
+            exit.write(AppExit::error());
+        }
+        None if cap.screenshot.is_some() => {
+            eprintln!("error: the screenshot never arrived");
+            exit.write(AppExit::error());
+        }
+        None => {
+            exit.write(AppExit::Success);
+        }
+    }
+}

@@ -1,0 +1,409 @@
+//! Drawing the simulation: one mesh holding a quad per particle (a single draw, rebuilt when a new
+//! frame arrives), coloured by the chosen field; walls and obstacles as outlines. 3D scenes are
+//! projected on the CPU through an orbit view (and an optional clipping plane), so the window needs
+//! only the 2D renderer.
+
+use crate::sandbox::{Frame, ParticleField, SimView};
+use crate::scene::ShapeSpec;
+use bevy::asset::RenderAssetUsages;
+use bevy::camera::visibility::NoFrustumCulling;
+use bevy::mesh::{Indices, PrimitiveTopology};
+use bevy::prelude::*;
+
+/// What is drawn and how.
+#[derive(Resource, Clone, Debug)]
+pub struct ViewSettings {
+    pub field: ParticleField,
+    /// Fixed colour range; None: from the frame's fluid values.
+    pub range: Option<(f32, f32)>,
+    pub show_boundary_particles: bool,
+    /// Orbit angles (3D) [rad].
+    pub yaw: f32,
+    pub pitch: f32,
+    /// Clipping plane (3D): hide particles with coordinate `axis` above `at`.
+    pub clip: Option<(usize, f32)>,
+}
+
+impl Default for ViewSettings {
+    fn default() -> Self {
+        ViewSettings {
+            field: ParticleField::Pressure,
+            range: None,
+            show_boundary_particles: true,
+            yaw: -0.6,
+            pitch: 0.5,
+            clip: None,
+        }
+    }
+}
+
+/// The colour range of the last drawn frame (for the colour bar).
+#[derive(Resource, Default, Clone, Copy, Debug)]
+pub struct ColourRange {
+    pub min: f32,
+    pub max: f32,
+}
+
+/// Maps world coordinates to the plane the 2D camera looks at.
+#[derive(Clone, Copy, Debug)]
+pub struct Projector {
+    dim: usize,
+    rot: Mat3,
+    center: Vec3,
+}
+
+impl Projector {
+    pub fn new(dim: usize, settings: &ViewSettings, center: Vec3) -> Self {
+        // z up in 3D scenes: yaw about z, then tilt about the screen's x axis.
+        let rot = Mat3::from_rotation_x(-std::f32::consts::FRAC_PI_2 + settings.pitch)
+            * Mat3::from_rotation_z(settings.yaw);
+        Projector { dim, rot, center }
+    }
+    /// Screen-plane position and depth (larger = nearer the viewer).
+    pub fn project(&self, p: [f32; 3]) -> (Vec2, f32) {
+        if self.dim < 3 {
+            return (Vec2::new(p[0], p[1]), 0.0);
+        }
+        let q = self.rot * (Vec3::from_array(p) - self.center);
+        (q.truncate(), q.z)
+    }
+    /// A screen-plane displacement as a world displacement (in the view plane, for dragging).
+    pub fn unproject_delta(&self, d: Vec2) -> Vec3 {
+        if self.dim < 3 {
+            return d.extend(0.0);
+        }
+        self.rot.transpose() * d.extend(0.0)
+    }
+}
+
+/// The projector for the current frame (tank centre as the orbit centre).
+pub fn projector_for(frame: &Frame, settings: &ViewSettings) -> Projector {
+    let center = frame
+        .solids
+        .iter()
+        .find(|s| s.tank)
+        .and_then(|s| match &s.shape {
+            ShapeSpec::Box { min, max } => Some(Vec3::from_array(pad(
+                &min.iter().zip(max).map(|(a, b)| 0.5 * (a + b)).collect::<Vec<_>>(),
+            ))),
+            _ => None,
+        })
+        .unwrap_or(Vec3::ZERO);
+    Projector::new(frame.dimension, settings, center)
+}
+
+pub fn pad(v: &[f64]) -> [f32; 3] {
+    let mut out = [0.0; 3];
+    for (o, x) in out.iter_mut().zip(v) {
+        *o = *x as f32;
+    }
+    out
+}
+
+/// A perceptually ordered colour map (viridis, 9 stops).
+pub fn colour_map(t: f32) -> [f32; 3] {
+    const STOPS: [[f32; 3]; 9] = [
+        [0.267, 0.005, 0.329],
+        [0.283, 0.141, 0.458],
+        [0.254, 0.265, 0.530],
+        [0.207, 0.372, 0.553],
+        [0.164, 0.471, 0.558],
+        [0.128, 0.567, 0.551],
+        [0.135, 0.659, 0.518],
+        [0.478, 0.821, 0.318],
+        [0.993, 0.906, 0.144],
+    ];
+    let t = if t.is_finite() { t.clamp(0.0, 1.0) } else { 0.0 };
+    let x = t * (STOPS.len() - 1) as f32;
+    let k = (x.floor() as usize).min(STOPS.len() - 2);
+    let f = x - k as f32;
+    let (a, b) = (STOPS[k], STOPS[k + 1]);
+    [
+        a[0] + f * (b[0] - a[0]),
+        a[1] + f * (b[1] - a[1]),
+        a[2] + f * (b[2] - a[2]),
+    ]
+}
+
+const WALL: [f32; 3] = [0.45, 0.45, 0.48];
+const OBSTACLE: [f32; 3] = [0.62, 0.42, 0.25];
+const FLUID: [f32; 3] = [0.20, 0.45, 0.85];
+
+#[derive(Resource)]
+struct ParticleMesh(Handle<Mesh>);
+
+/// Marks the 2D camera that shows the simulation.
+#[derive(Component)]
+pub struct SimCamera;
+
+/// Serial of the frame in the mesh, and whether the camera was fitted.
+#[derive(Resource, Default)]
+struct Drawn {
+    serial: u64,
+    settings_changed: bool,
+    fitted_for: Option<String>,
+}
+
+pub struct ViewPlugin;
+
+impl Plugin for ViewPlugin {
+    fn build(&self, app: &mut App) {
+        app.init_resource::<ViewSettings>()
+            .init_resource::<ColourRange>()
+            .init_resource::<Drawn>()
+            .insert_resource(ClearColor(Color::srgb(0.08, 0.08, 0.10)))
+            .add_systems(Startup, setup)
+            .add_systems(
+                Update,
+                (fit_camera, update_particle_mesh, draw_solids).chain(),
+            );
+    }
+}
+
+fn setup(
+    mut commands: Commands,
+    mut meshes: ResMut<Assets<Mesh>>,
+    mut materials: ResMut<Assets<ColorMaterial>>,
+) {
+    commands.spawn((Camera2d, SimCamera));
+    let mesh = meshes.add(Mesh::new(
+        PrimitiveTopology::TriangleList,
+        RenderAssetUsages::default(),
+    ));
+    commands.spawn((
+        Mesh2d(mesh.clone()),
+        MeshMaterial2d(materials.add(ColorMaterial::from_color(Color::WHITE))),
+        Transform::default(),
+        // The mesh changes every frame; its bounding box would go stale.
+        NoFrustumCulling,
+    ));
+    commands.insert_resource(ParticleMesh(mesh));
+}
+
+/// Width [logical px] the panels take on the left (the view is centred in the rest).
+pub const PANEL_WIDTH: f32 = 330.0;
+
+/// Fits the camera to the tank when a new scene arrives.
+fn fit_camera(
+    view: Res<SimView>,
+    settings: Res<ViewSettings>,
+    mut drawn: ResMut<Drawn>,
+    windows: Query<&Window>,
+    mut camera: Query<(&mut Transform, &mut Projection), With<SimCamera>>,
+) {
+    let Some(frame) = &view.frame else { return };
+    let key = format!("{}:{:?}", frame.scene_name, frame.scene_path);
+    if drawn.fitted_for.as_deref() == Some(key.as_str()) {
+        return;
+    }
+    let Ok(window) = windows.single() else { return };
+    let Ok((mut tf, mut proj)) = camera.single_mut() else {
+        return;
+    };
+    let proj3 = projector_for(frame, &settings);
+    let (mut lo, mut hi) = (Vec2::splat(f32::MAX), Vec2::splat(f32::MIN));
+    for p in frame.pos.iter().step_by(7) {
+        let (q, _) = proj3.project(*p);
+        lo = lo.min(q);
+        hi = hi.max(q);
+    }
+    if lo.x > hi.x {
+        return;
+    }
+    let (w, h) = (
+        (window.width() - PANEL_WIDTH - 40.0).max(100.0),
+        (window.height() - 230.0).max(100.0),
+    );
+    let scale = ((hi.x - lo.x) / w).max((hi.y - lo.y) / h) * 1.05;
+    let c = 0.5 * (lo + hi);
+    // Shift so the domain sits right of the panel and above the plots.
+    tf.translation = Vec3::new(
+        c.x - 0.5 * (PANEL_WIDTH + 20.0) * scale,
+        c.y - 0.5 * 200.0 * scale,
+        tf.translation.z,
+    );
+    if let Projection::Orthographic(o) = &mut *proj {
+        o.scale = scale;
+    }
+    drawn.fitted_for = Some(key);
+}
+
+fn update_particle_mesh(
+    view: Res<SimView>,
+    settings: Res<ViewSettings>,
+    mut drawn: ResMut<Drawn>,
+    mut range_out: ResMut<ColourRange>,
+    handle: Res<ParticleMesh>,
+    mut meshes: ResMut<Assets<Mesh>>,
+) {
+    if settings.is_changed() {
+        drawn.settings_changed = true;
+    }
+    let Some(frame) = &view.frame else { return };
+    if view.serial == drawn.serial && !drawn.settings_changed {
+        return;
+    }
+    drawn.serial = view.serial;
+    drawn.settings_changed = false;
+    let proj = projector_for(frame, &settings);
+    let values = frame.field(settings.field);
+    let (lo, hi) = settings.range.unwrap_or_else(|| {
+        let (mut lo, mut hi) = (f32::MAX, f32::MIN);
+        for (i, o) in frame.owner.iter().enumerate() {
+            if o.is_none() && !values.is_empty() && values[i].is_finite() {
+                lo = lo.min(values[i]);
+                hi = hi.max(values[i]);
+            }
+        }
+        if lo > hi { (0.0, 1.0) } else { (lo, hi.max(lo + 1e-6)) }
+    });
+    *range_out = ColourRange { min: lo, max: hi };
+    let half = 0.5 * frame.dx;
+    let n = frame.pos.len();
+    let mut positions = Vec::with_capacity(4 * n);
+    let mut colours = Vec::with_capacity(4 * n);
+    let (mut zlo, mut zhi) = (f32::MAX, f32::MIN);
+    let projected: Vec<(Vec2, f32)> = frame.pos.iter().map(|p| proj.project(*p)).collect();
+    for (_, z) in &projected {
+        zlo = zlo.min(*z);
+        zhi = zhi.max(*z);
+    }
+    let zspan = (zhi - zlo).max(1e-6);
+    for i in 0..n {
+        let owner = frame.owner[i];
+        if owner.is_some() && !settings.show_boundary_particles {
+            continue;
+        }
+        if let Some((axis, at)) = settings.clip
+            && frame.dimension == 3
+            && frame.pos[i][axis] > at
+        {
+            continue;
+        }
+        let rgb = match (owner, settings.field) {
+            (Some(0), _) if frame.solids.first().is_some_and(|s| s.tank) => WALL,
+            (Some(_), _) => OBSTACLE,
+            (None, ParticleField::Kind) => FLUID,
+            (None, _) => colour_map((values[i] - lo) / (hi - lo)),
+        };
+        let (q, z) = projected[i];
+        // Depth in [0, 1) for the depth test: nearer particles cover farther ones; boundary
+        // particles sit just behind the fluid in 2D.
+        let depth = if frame.dimension == 3 {
+            (z - zlo) / zspan
+        } else if owner.is_some() {
+            0.0
+        } else {
+            0.5
+        };
+        for (dx, dy) in [(-half, -half), (half, -half), (half, half), (-half, half)] {
+            positions.push([q.x + dx, q.y + dy, depth]);
+            colours.push([rgb[0], rgb[1], rgb[2], 1.0]);
+        }
+    }
+    let quads = positions.len() / 4;
+    let mut indices = Vec::with_capacity(6 * quads);
+    for k in 0..quads as u32 {
+        let b = 4 * k;
+        indices.extend_from_slice(&[b, b + 1, b + 2, b, b + 2, b + 3]);
+    }
+    if let Some(mut mesh) = meshes.get_mut(&handle.0) {
+        mesh.insert_attribute(Mesh::ATTRIBUTE_POSITION, positions);
+        mesh.insert_attribute(Mesh::ATTRIBUTE_COLOR, colours);
+        mesh.insert_indices(Indices::U32(indices));
+    }
+}
+
+/// Outline points of a shape, in world coordinates (2D: the outline; 3D: the box's 12 edges as
+/// pairs, a sphere's 3 great circles).
+pub fn outline(shape: &ShapeSpec, offset: [f64; 3], dim: usize) -> Vec<Vec<[f32; 3]>> {
+    let o = |p: [f32; 3]| {
+        [
+            p[0] + offset[0] as f32,
+            p[1] + offset[1] as f32,
+            p[2] + offset[2] as f32,
+        ]
+    };
+    match shape {
+        ShapeSpec::Box { min, max } => {
+            let (a, b) = (pad(min), pad(max));
+            if dim < 3 {
+                vec![
+                    [
+                        [a[0], a[1], 0.0],
+                        [b[0], a[1], 0.0],
+                        [b[0], b[1], 0.0],
+                        [a[0], b[1], 0.0],
+                        [a[0], a[1], 0.0],
+                    ]
+                    .map(o)
+                    .to_vec(),
+                ]
+            } else {
+                let c = |i: usize| {
+                    o([
+                        if i & 1 == 0 { a[0] } else { b[0] },
+                        if i & 2 == 0 { a[1] } else { b[1] },
+                        if i & 4 == 0 { a[2] } else { b[2] },
+                    ])
+                };
+                let mut edges = vec![];
+                for i in 0..8 {
+                    for bit in [1, 2, 4] {
+                        if i & bit == 0 {
+                            edges.push(vec![c(i), c(i | bit)]);
+                        }
+                    }
+                }
+                edges
+            }
+        }
+        ShapeSpec::Sphere { center, radius } => {
+            let c = pad(center);
+            let r = *radius as f32;
+            let circle = |plane: usize| {
+                (0..=48)
+                    .map(|k| {
+                        let t = k as f32 / 48.0 * std::f32::consts::TAU;
+                        let (s, cs) = t.sin_cos();
+                        let mut p = c;
+                        let (u, v) = [(0, 1), (0, 2), (1, 2)][plane];
+                        p[u] += r * cs;
+                        p[v] += r * s;
+                        o(p)
+                    })
+                    .collect::<Vec<_>>()
+            };
+            if dim < 3 {
+                vec![circle(0)]
+            } else {
+                (0..3).map(circle).collect()
+            }
+        }
+        ShapeSpec::Polygon { vertices } => {
+            let mut pts: Vec<[f32; 3]> = vertices
+                .iter()
+                .map(|v| o([v[0] as f32, v[1] as f32, 0.0]))
+                .collect();
+            if let Some(&first) = pts.first() {
+                pts.push(first);
+            }
+            vec![pts]
+        }
+    }
+}
+
+fn draw_solids(view: Res<SimView>, settings: Res<ViewSettings>, mut gizmos: Gizmos) {
+    let Some(frame) = &view.frame else { return };
+    let proj = projector_for(frame, &settings);
+    for s in &frame.solids {
+        let colour = if s.tank {
+            Color::srgb(0.75, 0.75, 0.8)
+        } else {
+            Color::srgb(0.95, 0.65, 0.3)
+        };
+        for strip in outline(&s.shape, s.offset, frame.dimension) {
+            gizmos.linestrip_2d(strip.iter().map(|p| proj.project(*p).0), colour);
+        }
+    }
+}

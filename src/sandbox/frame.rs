@@ -1,0 +1,129 @@
+//! A dimension-free picture of the simulation that the host hands to a front end: particle
+//! positions and fields, solids, probe series and diagnostics.
+
+use crate::scene::{Effect, ShapeSpec};
+use crate::sim::SimStatus;
+use std::sync::Arc;
+
+/// Per-particle values a front end can colour by.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum ParticleField {
+    #[default]
+    Pressure,
+    Speed,
+    DensityDeviation,
+    Kind,
+}
+
+impl ParticleField {
+    pub const ALL: [ParticleField; 4] = [
+        ParticleField::Pressure,
+        ParticleField::Speed,
+        ParticleField::DensityDeviation,
+        ParticleField::Kind,
+    ];
+    pub fn label(self) -> &'static str {
+        match self {
+            ParticleField::Pressure => "pressure",
+            ParticleField::Speed => "speed",
+            ParticleField::DensityDeviation => "density deviation",
+            ParticleField::Kind => "kind",
+        }
+    }
+    pub fn unit(self) -> &'static str {
+        match self {
+            ParticleField::Pressure => "Pa",
+            ParticleField::Speed => "m/s",
+            ParticleField::DensityDeviation => "%",
+            ParticleField::Kind => "",
+        }
+    }
+}
+
+/// A solid as drawn: its shape at the start and how far it has moved since.
+#[derive(Clone, Debug)]
+pub struct SolidView {
+    pub name: String,
+    pub tank: bool,
+    pub shape: ShapeSpec,
+    pub offset: [f64; 3],
+    /// Index in `scene.obstacles` (None for the tank).
+    pub obstacle: Option<usize>,
+    /// Only fixed obstacles can be dragged (a prescribed motion is the scene's).
+    pub draggable: bool,
+}
+
+/// One probe's first column against time.
+#[derive(Clone, Debug)]
+pub struct ProbeView {
+    pub name: String,
+    pub unit: &'static str,
+    pub points: Vec<[f64; 2]>,
+    /// Reference curve (same units), where the scene points at data.
+    pub reference: Option<Vec<[f64; 2]>>,
+    pub reference_label: String,
+}
+
+/// Rates and shares measured since the previous frame.
+#[derive(Clone, Debug, Default)]
+pub struct Diagnostics {
+    pub particles: usize,
+    pub fluid_particles: usize,
+    pub particle_steps_per_s: f64,
+    /// Wall milliseconds per advection step, per stage (sync, bin, density, forces, integrate,
+    /// diagnostics).
+    pub stage_ms: [f64; 6],
+    pub max_density_deviation: f64,
+    pub total_energy: f64,
+    /// Simulated seconds per wall second, measured.
+    pub achieved_speed: f64,
+}
+
+/// Everything a front end draws, taken between two advection steps.
+#[derive(Clone, Debug)]
+pub struct Frame {
+    pub dimension: usize,
+    pub scene_name: String,
+    pub time: f64,
+    pub end_time: f64,
+    pub advection_steps: u64,
+    pub status: SimStatus,
+    pub dx: f32,
+    /// Positions padded to 3 components.
+    pub pos: Vec<[f32; 3]>,
+    pub vel: Vec<[f32; 3]>,
+    pub speed: Vec<f32>,
+    pub pressure: Vec<f32>,
+    /// (ρ − ρ0)/ρ0 in percent.
+    pub density_deviation: Vec<f32>,
+    /// None for fluid, the owning solid's index for boundary particles.
+    pub owner: Vec<Option<u16>>,
+    /// Stable particle id (index into `entities`).
+    pub id: Vec<u32>,
+    /// The simulation world's entity of each particle id.
+    pub entities: Arc<Vec<bevy::prelude::Entity>>,
+    pub solids: Vec<SolidView>,
+    pub probes: Vec<ProbeView>,
+    pub diagnostics: Diagnostics,
+    pub effects: Vec<Effect>,
+    pub speed_target: f64,
+    /// The scene as the simulation runs it (parameters as edited live).
+    pub scene: crate::scene::SceneSpec,
+    pub scene_path: Option<std::path::PathBuf>,
+    /// The host's last message (saved, refused, guard trip).
+    pub notice: Option<String>,
+}
+
+impl Frame {
+    pub fn field(&self, f: ParticleField) -> &[f32] {
+        match f {
+            ParticleField::Pressure => &self.pressure,
+            ParticleField::Speed => &self.speed,
+            ParticleField::DensityDeviation => &self.density_deviation,
+            ParticleField::Kind => &[],
+        }
+    }
+    pub fn running(&self) -> bool {
+        self.status == SimStatus::Running
+    }
+}

@@ -1,0 +1,17 @@
+//! The interactive sandbox without any window: a host that owns the simulation app (built exactly
+//! as `--headless` builds it), the commands a front end sends it, and the frames it sends back.
+//!
+//! The window front end (`crate::gui`) only draws frames and turns input into commands, so all of
+//! the panel's logic is testable here without a display.
+
+pub mod commands;
+pub mod frame;
+pub mod host;
+pub mod link;
+pub mod reference;
+pub mod reload;
+
+pub use commands::{Param, SandboxCommand};
+pub use frame::{Frame, ParticleField, ProbeView, SolidView};
+pub use host::SimHost;
+pub use link::{SandboxPlugin, SimLink, SimView};

@@ -1,0 +1,264 @@
+//! Contract: the window's panel logic works without a window. The commands the panel sends —
+//! run controls, live parameters, effect toggles, obstacle add/delete/drag, save, reload — do
+//! what the panel promises to the simulation host that runs the headless app:
+//! - a parameter change reaches the scheme at once and does not restart the run;
+//! - an effect toggle adds or removes exactly that effect's systems and carries the particle
+//!   state across bitwise (same state hash, same time);
+//! - a dragged obstacle moves and its boundary particles carry its velocity;
+//! - adding/deleting an obstacle restarts with it; saving writes RON that loads back to the same
+//!   scene (a round trip); a scene that fails validation is refused with the field named;
+//! - through `SandboxPlugin` (messages in, frames out) the same commands reach the simulation
+//!   thread, and editing the scene file reloads it or reports the parse error with its line.
+
+mod common;
+use bevy::prelude::*;
+use sluice::output::checkpoint::state_hash;
+use sluice::sandbox::reload::SceneWatch;
+use sluice::sandbox::{Param, SandboxCommand, SandboxPlugin, SimHost, SimLink};
+use sluice::scene::{Effect, MotionSpec, ObstacleSpec, ShapeSpec, load_scene};
+use sluice::sim::effects::systems_of;
+use sluice::sim::{SimStatus, SphState};
+use std::time::Duration;
+
+fn coarse() -> sluice::scene::SceneSpec {
+    common::scene("dam_break_obstacle_2d.ron", &["particle_spacing=0.01"])
+}
+
+fn host() -> SimHost {
+    SimHost::new(coarse(), None, Some(2))
+}
+
+fn hash(h: &SimHost) -> u64 {
+    state_hash(h.app().world().resource::<SphState<2>>())
+}
+
+#[test]
+fn run_controls_pause_step_and_reset() {
+    let mut h = host();
+    h.apply(SandboxCommand::Pause);
+    assert_eq!(h.status(), SimStatus::Paused);
+    let t0 = h.time();
+    h.apply(SandboxCommand::Step);
+    assert!(h.time() > t0, "a step advances time");
+    assert_eq!(h.status(), SimStatus::Paused, "and leaves the run paused");
+    h.apply(SandboxCommand::Reset);
+    assert_eq!(h.time(), 0.0);
+    assert_eq!(h.status(), SimStatus::Paused, "reset keeps the run state");
+    h.apply(SandboxCommand::TogglePause);
+    assert_eq!(h.status(), SimStatus::Running);
+}
+
+#[test]
+fn live_parameters_reach_the_scheme_without_a_restart() {
+    let mut h = host();
+    for _ in 0..3 {
+        h.step();
+    }
+    let t = h.time();
+    h.apply(SandboxCommand::Set(Param::Viscosity(0.05)));
+    h.apply(SandboxCommand::Set(Param::Gravity(vec![0.0, -5.0])));
+    h.apply(SandboxCommand::Set(Param::SoundSpeed(40.0)));
+    h.apply(SandboxCommand::Set(Param::CflAcoustic(0.4)));
+    h.apply(SandboxCommand::Set(Param::Limiter(false)));
+    let st = h.app().world().resource::<SphState<2>>();
+    assert_eq!(st.scheme.viscosity, 0.05);
+    assert_eq!(st.scheme.gravity.0, [0.0, -5.0]);
+    assert_eq!(st.scheme.eos.c0, 40.0);
+    assert_eq!(st.scheme.cfl.acoustic, 0.4);
+    assert_eq!(
+        st.scheme.riemann.dissipation,
+        sluice::core::riemann::Dissipation::Full
+    );
+    assert_eq!(h.time(), t, "no restart");
+    assert_eq!(h.scene().fluid.viscosity, 0.05, "the edited scene follows");
+    // An invalid value is refused, naming the field, and changes nothing.
+    h.apply(SandboxCommand::Set(Param::CflAcoustic(-1.0)));
+    assert!(h.notice.as_deref().unwrap_or("").contains("cfl"), "{:?}", h.notice);
+    assert_eq!(h.app().world().resource::<SphState<2>>().scheme.cfl.acoustic, 0.4);
+}
+
+#[test]
+fn effect_toggles_change_the_schedule_and_carry_the_state() {
+    let mut h = host();
+    for _ in 0..5 {
+        h.step();
+    }
+    assert!(h.scene().effects.contains(&Effect::Viscosity));
+    let (t, before) = (h.time(), hash(&h));
+    h.apply(SandboxCommand::SetEffect(Effect::Viscosity, false));
+    assert_eq!(h.time(), t, "the run goes on from where it was");
+    assert_eq!(hash(&h), before, "particle state carried bitwise");
+    h.apply(SandboxCommand::SetEffect(Effect::Viscosity, true));
+    assert_eq!(hash(&h), before);
+    assert_eq!(h.time(), t);
+    // The schedules are initialised by a step.
+    h.step();
+    assert!(h.time() > t);
+    let names = common::system_names(h.app());
+    for sys in systems_of(Effect::Viscosity) {
+        assert!(names.iter().any(|n| n.contains(sys)), "{sys} back");
+    }
+    h.apply(SandboxCommand::SetEffect(Effect::Viscosity, false));
+    h.step();
+    let names = common::system_names(h.app());
+    for sys in systems_of(Effect::Viscosity) {
+        assert!(!names.iter().any(|n| n.contains(sys)), "{sys} removed");
+    }
+    assert!(names.iter().any(|n| n.contains("riemann_momentum")));
+    assert!(!h.scene().effects.contains(&Effect::Viscosity));
+}
+
+#[test]
+fn dragging_moves_an_obstacle_whose_particles_carry_its_velocity() {
+    let mut h = host();
+    assert!(!h.scene().effects.contains(&Effect::ObstacleMotion));
+    h.apply(SandboxCommand::Drag {
+        obstacle: 0,
+        target: vec![0.05, 0.0],
+    });
+    assert!(
+        h.scene().effects.contains(&Effect::ObstacleMotion),
+        "dragging schedules obstacle motion"
+    );
+    h.step();
+    h.step();
+    let st = h.app().world().resource::<SphState<2>>();
+    let k = 1; // solid 0 is the tank
+    let v = st.solids[k].velocity;
+    assert!(v[0] > 0.0 && v[1].abs() < 1e-6, "moves toward the target: {v:?}");
+    for i in 0..st.particles.len() {
+        if st.particles.kind[i] == sluice::core::particles::Kind::Boundary(k as u16) {
+            assert_eq!(st.particles.vel[i], v, "boundary particles carry the body's velocity");
+        }
+    }
+    // Never faster than U_ref, whatever the cursor does.
+    let u_ref = sluice::scene::build::derive(h.scene()).reference_velocity;
+    assert!(v.norm() <= u_ref * 1.0001);
+    for _ in 0..200 {
+        h.step();
+    }
+    h.apply(SandboxCommand::EndDrag);
+    let edited = h.edited_scene();
+    let ShapeSpec::Box { min, .. } = &edited.obstacles[0].shape else {
+        panic!("box")
+    };
+    let ShapeSpec::Box { min: min0, .. } = &coarse().obstacles[0].shape else {
+        panic!("box")
+    };
+    assert!(
+        (min[0] - min0[0] - 0.05).abs() < 1e-3,
+        "reached the target: {} vs {}",
+        min[0],
+        min0[0] + 0.05
+    );
+}
+
+#[test]
+fn obstacles_add_delete_and_save_round_trip() {
+    let dir = std::env::temp_dir().join(format!("sluice-panel-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let mut h = host();
+    let n0 = h.scene().obstacles.len();
+    let p0 = h.app().world().resource::<SphState<2>>().particles.len();
+    h.apply(SandboxCommand::AddObstacle(ObstacleSpec {
+        name: "post".into(),
+        shape: ShapeSpec::Sphere {
+            center: vec![0.65, 0.05],
+            radius: 0.03,
+        },
+        motion: MotionSpec::Fixed,
+    }));
+    assert_eq!(h.scene().obstacles.len(), n0 + 1, "{:?}", h.notice);
+    assert_eq!(h.time(), 0.0, "adding restarts the scene");
+    assert!(h.app().world().resource::<SphState<2>>().particles.len() > p0);
+    // Overlapping the water column is refused, naming the field.
+    h.apply(SandboxCommand::AddObstacle(ObstacleSpec {
+        name: "in the water".into(),
+        shape: ShapeSpec::Box {
+            min: vec![0.05, 0.05],
+            max: vec![0.1, 0.1],
+        },
+        motion: MotionSpec::Fixed,
+    }));
+    assert_eq!(h.scene().obstacles.len(), n0 + 1);
+    assert!(
+        h.notice.as_deref().unwrap_or("").contains("overlaps obstacle"),
+        "{:?}",
+        h.notice
+    );
+    let path = dir.join("edited.ron");
+    h.apply(SandboxCommand::Save(path.clone()));
+    let loaded = load_scene(&path, &[]).expect("the saved scene loads");
+    assert_eq!(loaded, h.edited_scene(), "save → load round trip");
+    h.apply(SandboxCommand::DeleteObstacle(n0));
+    assert_eq!(h.scene().obstacles.len(), n0);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+fn wait(link: &SimLink, what: &str, pred: impl Fn(&sluice::sandbox::Frame) -> bool) {
+    let (_, serial, _) = link.latest();
+    assert!(
+        link.wait_for(serial, Duration::from_secs(120), pred).is_some(),
+        "timed out waiting for: {what}"
+    );
+}
+
+#[test]
+fn the_plugin_forwards_messages_and_reloads_the_edited_file() {
+    let dir = std::env::temp_dir().join(format!("sluice-reload-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("scene.ron");
+    let text = std::fs::read_to_string(
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/dam_break_obstacle_2d.ron"),
+    )
+    .unwrap()
+    .replace("particle_spacing: 0.002", "particle_spacing: 0.01");
+    assert!(text.contains("particle_spacing: 0.01"));
+    std::fs::write(&path, &text).unwrap();
+    let scene = load_scene(&path, &[]).unwrap();
+    let mut app = App::new();
+    app.add_plugins(MinimalPlugins).add_plugins(SandboxPlugin {
+        scene,
+        path: Some(path.clone()),
+        threads: Some(1),
+    });
+    app.update();
+    app.world_mut()
+        .write_message(SandboxCommand::Set(Param::Viscosity(0.02)));
+    app.update();
+    wait(app.world().resource::<SimLink>(), "viscosity 0.02", |f| {
+        f.scene.fluid.viscosity == 0.02
+    });
+    app.world_mut().write_message(SandboxCommand::Pause);
+    app.update();
+    wait(app.world().resource::<SimLink>(), "paused", |f| {
+        f.status == SimStatus::Paused
+    });
+
+    // A broken edit keeps the old scene and reports file, line and column.
+    std::thread::sleep(Duration::from_millis(1100));
+    std::fs::write(&path, text.replace("end_time", "end_time: : ")).unwrap();
+    let t0 = std::time::Instant::now();
+    while app.world().resource::<SceneWatch>().error.is_none() && t0.elapsed().as_secs() < 10 {
+        app.update();
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    let err = app.world().resource::<SceneWatch>().error.clone();
+    let err = err.expect("the parse error is reported");
+    assert!(err.contains("scene.ron:"), "names the file and line: {err}");
+
+    // A good edit restarts with the new scene within a second of polling.
+    std::thread::sleep(Duration::from_millis(1100));
+    std::fs::write(&path, text.replace("viscosity: 0.001", "viscosity: 0.003")).unwrap();
+    let t0 = std::time::Instant::now();
+    while app.world().resource::<SceneWatch>().error.is_some() && t0.elapsed().as_secs() < 10 {
+        app.update();
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    assert!(app.world().resource::<SceneWatch>().error.is_none());
+    app.update();
+    wait(app.world().resource::<SimLink>(), "reloaded scene", |f| {
+        f.scene.fluid.viscosity == 0.003
+    });
+    let _ = std::fs::remove_dir_all(&dir);
+}
