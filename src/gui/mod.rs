@@ -44,18 +44,47 @@ pub fn no_display_reason() -> Option<String> {
     None
 }
 
+/// Lowers the calling thread's scheduling priority (Linux: per thread).
+fn lower_priority() {
+    #[cfg(target_os = "linux")]
+    // SAFETY: setpriority with who = 0 only changes the calling thread's nice value.
+    unsafe {
+        libc::setpriority(libc::PRIO_PROCESS, 0, 15);
+    }
+}
+
+/// Window size in logical pixels: `SLUICE_WINDOW=WxH`, default 1280x800.
+fn window_size() -> (u32, u32) {
+    std::env::var("SLUICE_WINDOW")
+        .ok()
+        .and_then(|v| {
+            let (w, h) = v.split_once('x')?;
+            Some((w.trim().parse().ok()?, h.trim().parse().ok()?))
+        })
+        .unwrap_or((1280, 800))
+}
+
 /// Opens the window and runs until it is closed (or the capture is done); returns the exit code.
 pub fn run_window(opts: WindowOptions) -> i32 {
-    let budget = crate::sim::app::thread_budget(opts.threads);
-    // The simulation thread's solver gets all but one core; the render thread takes the rest.
-    let sim_threads = opts.threads.or(Some(budget.saturating_sub(1).max(1)));
+    let budget = opts
+        .threads
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
+        .max(1);
+    // One budget: the solver's rayon pool and bevy's task pools share `budget` threads. The
+    // solver's threads run at a lower priority, so drawing and the panel get the cores first and
+    // the simulation takes what is left (it then runs slower than real time and says so).
+    let sim_threads = Some(budget);
+    let _ = rayon::ThreadPoolBuilder::new()
+        .num_threads(budget)
+        .start_handler(|_| lower_priority())
+        .build_global();
     let mut app = App::new();
     app.add_plugins(
         DefaultPlugins
             .set(WindowPlugin {
                 primary_window: Some(Window {
                     title: format!("Sluice — {}", opts.scene.name),
-                    resolution: (1400u32, 860u32).into(),
+                    resolution: window_size().into(),
                     ..default()
                 }),
                 ..default()
@@ -70,6 +99,7 @@ pub fn run_window(opts: WindowOptions) -> i32 {
         scene: opts.scene,
         path: opts.path,
         threads: sim_threads,
+        thread_setup: Some(lower_priority),
     })
     .add_plugins((view::ViewPlugin, input::InputPlugin, panel::PanelPlugin));
     if let Some(frames) = opts.frames {

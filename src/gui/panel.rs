@@ -40,6 +40,9 @@ impl Default for PanelState {
     }
 }
 
+/// Height of the plot strip at the bottom [logical px].
+pub const PLOTS_HEIGHT: f32 = 210.0;
+
 pub struct PanelPlugin;
 
 impl Plugin for PanelPlugin {
@@ -68,6 +71,7 @@ fn panel(
     mut state: ResMut<PanelState>,
     mut watch: ResMut<SceneWatch>,
     diagnostics: Res<DiagnosticsStore>,
+    link: Res<crate::sandbox::SimLink>,
     mut out: MessageWriter<SandboxCommand>,
 ) -> Result {
     if let Some(ms) = diagnostics
@@ -75,6 +79,7 @@ fn panel(
         .and_then(|d| d.smoothed())
     {
         state.frame_ms = ms;
+        link.report_frame_time(ms / 1e3);
     }
     let ctx = contexts.ctx_mut()?;
     let mut root = egui::Ui::new(
@@ -117,8 +122,7 @@ fn panel(
             });
         });
     egui::Panel::bottom("plots")
-        .resizable(true)
-        .default_size(200.0)
+        .exact_size(PLOTS_HEIGHT)
         .show(&mut root, |ui| plots(ui, &frame));
     Ok(())
 }
@@ -241,8 +245,9 @@ fn view_section(ui: &mut egui::Ui, frame: &Frame, s: &mut ViewSettings, range: &
             s.range = fixed.then_some((range.min, range.max));
         }
         if let Some((lo, hi)) = &mut s.range {
-            ui.add(egui::DragValue::new(lo).speed(0.01 * (*hi - *lo).abs().max(1e-3)));
-            ui.add(egui::DragValue::new(hi).speed(0.01 * (*hi - *lo).abs().max(1e-3)));
+            let speed = 0.01 * (*hi - *lo).abs().max(1e-3);
+            ui.add(egui::DragValue::new(lo).speed(speed));
+            ui.add(egui::DragValue::new(hi).speed(speed));
         }
     });
     ui.checkbox(&mut s.show_boundary_particles, "show wall particles");
@@ -537,16 +542,22 @@ fn plots(ui: &mut egui::Ui, frame: &Frame) {
     }
     let n = frame.probes.len();
     let width = (ui.available_width() / n.min(4) as f32 - 8.0).max(150.0);
+    // Room for the probe name above and the scroll bar below (a height taken from the space
+    // available would feed back into the panel's size).
+    let height = PLOTS_HEIGHT - 45.0;
     egui::ScrollArea::horizontal().show(ui, |ui| {
         ui.horizontal(|ui| {
             for p in &frame.probes {
                 ui.vertical(|ui| {
                     ui.label(format!("{} [{}]", p.name, p.unit));
-                    Plot::new(format!("probe-{}", p.name))
+                    let mut plot = Plot::new(format!("probe-{}", p.name))
                         .width(width)
-                        .height((ui.available_height() - 8.0).max(80.0))
-                        .legend(Legend::default())
-                        .x_axis_label("t [s]")
+                        .height(height)
+                        .x_axis_label("t [s]");
+                    if p.reference.is_some() {
+                        plot = plot.legend(Legend::default().position(egui_plot::Corner::LeftTop));
+                    }
+                    plot
                         .show(ui, |pu| {
                             if let Some(r) = &p.reference {
                                 let upto = frame.time.max(0.05) * 1.5;

@@ -1,14 +1,17 @@
-//! Drawing the simulation: one mesh holding a quad per particle (a single draw, rebuilt when a new
-//! frame arrives), coloured by the chosen field; walls and obstacles as outlines. 3D scenes are
-//! projected on the CPU through an orbit view (and an optional clipping plane), so the window needs
-//! only the 2D renderer.
+//! Drawing the simulation: particles are splatted on the CPU into one screen-sized image (a
+//! z-buffered point sprite per particle, redrawn only when a new frame arrives or the view moves)
+//! shown as a single sprite, so the renderer draws one textured quad whatever the particle count —
+//! with a software rasteriser, a 100k-vertex mesh cost 1.6 ms per thousand particles a frame.
+//! Walls and obstacles are outlines. 3D scenes are projected through an orbit view (with an optional
+//! clipping plane), so the window needs only the 2D renderer.
 
 use crate::sandbox::{Frame, ParticleField, SimView};
 use crate::scene::ShapeSpec;
 use bevy::asset::RenderAssetUsages;
-use bevy::camera::visibility::NoFrustumCulling;
-use bevy::mesh::{Indices, PrimitiveTopology};
+use bevy::core_pipeline::tonemapping::{DebandDither, Tonemapping};
+use bevy::image::ImageSampler;
 use bevy::prelude::*;
+use bevy::render::render_resource::{Extent3d, TextureDimension, TextureFormat};
 
 /// What is drawn and how.
 #[derive(Resource, Clone, Debug)]
@@ -130,17 +133,21 @@ const OBSTACLE: [f32; 3] = [0.62, 0.42, 0.25];
 const FLUID: [f32; 3] = [0.20, 0.45, 0.85];
 
 #[derive(Resource)]
-struct ParticleMesh(Handle<Mesh>);
+struct ParticleImage {
+    handle: Handle<Image>,
+    sprite: Entity,
+}
 
 /// Marks the 2D camera that shows the simulation.
 #[derive(Component)]
 pub struct SimCamera;
 
-/// Serial of the frame in the mesh, and whether the camera was fitted.
+/// What the image shows, to redraw only when something changed.
 #[derive(Resource, Default)]
 struct Drawn {
     serial: u64,
     settings_changed: bool,
+    view: Option<(Vec3, f32, UVec2)>,
     fitted_for: Option<String>,
 }
 
@@ -153,31 +160,44 @@ impl Plugin for ViewPlugin {
             .init_resource::<Drawn>()
             .insert_resource(ClearColor(Color::srgb(0.08, 0.08, 0.10)))
             .add_systems(Startup, setup)
-            .add_systems(
-                Update,
-                (fit_camera, update_particle_mesh, draw_solids).chain(),
-            );
+            .add_systems(Update, (fit_camera, draw_particles, draw_solids).chain());
     }
 }
 
-fn setup(
-    mut commands: Commands,
-    mut meshes: ResMut<Assets<Mesh>>,
-    mut materials: ResMut<Assets<ColorMaterial>>,
-) {
-    commands.spawn((Camera2d, SimCamera));
-    let mesh = meshes.add(Mesh::new(
-        PrimitiveTopology::TriangleList,
-        RenderAssetUsages::default(),
-    ));
+fn setup(mut commands: Commands, mut images: ResMut<Assets<Image>>) {
+    // No multisampling, tonemapping or dithering: flat colours need none of them, and with a
+    // software rasteriser each is a full-screen pass (4x MSAA alone cost 80 ms a frame here).
     commands.spawn((
-        Mesh2d(mesh.clone()),
-        MeshMaterial2d(materials.add(ColorMaterial::from_color(Color::WHITE))),
-        Transform::default(),
-        // The mesh changes every frame; its bounding box would go stale.
-        NoFrustumCulling,
+        Camera2d,
+        SimCamera,
+        Msaa::Off,
+        Tonemapping::None,
+        DebandDither::Disabled,
     ));
-    commands.insert_resource(ParticleMesh(mesh));
+    let mut image = Image::new_fill(
+        Extent3d {
+            width: 1,
+            height: 1,
+            depth_or_array_layers: 1,
+        },
+        TextureDimension::D2,
+        &[0, 0, 0, 0],
+        TextureFormat::Rgba8UnormSrgb,
+        RenderAssetUsages::default(),
+    );
+    image.sampler = ImageSampler::nearest();
+    let handle = images.add(image);
+    let sprite = commands
+        .spawn((
+            Sprite {
+                image: handle.clone(),
+                custom_size: Some(Vec2::ONE),
+                ..default()
+            },
+            Transform::from_xyz(0.0, 0.0, -1.0),
+        ))
+        .id();
+    commands.insert_resource(ParticleImage { handle, sprite });
 }
 
 /// Width [logical px] the panels take on the left (the view is centred in the rest).
@@ -186,7 +206,7 @@ pub const PANEL_WIDTH: f32 = 330.0;
 /// Fits the camera to the tank when a new scene arrives.
 fn fit_camera(
     view: Res<SimView>,
-    settings: Res<ViewSettings>,
+    mut settings: ResMut<ViewSettings>,
     mut drawn: ResMut<Drawn>,
     windows: Query<&Window>,
     mut camera: Query<(&mut Transform, &mut Projection), With<SimCamera>>,
@@ -200,6 +220,8 @@ fn fit_camera(
     let Ok((mut tf, mut proj)) = camera.single_mut() else {
         return;
     };
+    // In 3D the tank's wall particles would hide the water; its outline is drawn instead.
+    settings.show_boundary_particles = frame.dimension < 3;
     let proj3 = projector_for(frame, &settings);
     let (mut lo, mut hi) = (Vec2::splat(f32::MAX), Vec2::splat(f32::MIN));
     for p in frame.pos.iter().step_by(7) {
@@ -228,23 +250,38 @@ fn fit_camera(
     drawn.fitted_for = Some(key);
 }
 
-fn update_particle_mesh(
+#[allow(clippy::too_many_arguments)]
+fn draw_particles(
     view: Res<SimView>,
     settings: Res<ViewSettings>,
     mut drawn: ResMut<Drawn>,
     mut range_out: ResMut<ColourRange>,
-    handle: Res<ParticleMesh>,
-    mut meshes: ResMut<Assets<Mesh>>,
+    target: Res<ParticleImage>,
+    mut images: ResMut<Assets<Image>>,
+    windows: Query<&Window>,
+    camera: Query<(&Transform, &Projection), With<SimCamera>>,
+    mut sprites: Query<(&mut Sprite, &mut Transform), Without<SimCamera>>,
 ) {
     if settings.is_changed() {
         drawn.settings_changed = true;
     }
     let Some(frame) = &view.frame else { return };
-    if view.serial == drawn.serial && !drawn.settings_changed {
+    let (Ok(window), Ok((cam_tf, proj))) = (windows.single(), camera.single()) else {
+        return;
+    };
+    let Projection::Orthographic(ortho) = proj else {
+        return;
+    };
+    let size = UVec2::new(window.physical_width().max(1), window.physical_height().max(1));
+    // World units per physical pixel.
+    let scale = ortho.scale / window.scale_factor();
+    let key = (cam_tf.translation, scale, size);
+    if view.serial == drawn.serial && !drawn.settings_changed && drawn.view == Some(key) {
         return;
     }
     drawn.serial = view.serial;
     drawn.settings_changed = false;
+    drawn.view = Some(key);
     let proj = projector_for(frame, &settings);
     let values = frame.field(settings.field);
     let (lo, hi) = settings.range.unwrap_or_else(|| {
@@ -258,18 +295,16 @@ fn update_particle_mesh(
         if lo > hi { (0.0, 1.0) } else { (lo, hi.max(lo + 1e-6)) }
     });
     *range_out = ColourRange { min: lo, max: hi };
-    let half = 0.5 * frame.dx;
-    let n = frame.pos.len();
-    let mut positions = Vec::with_capacity(4 * n);
-    let mut colours = Vec::with_capacity(4 * n);
-    let (mut zlo, mut zhi) = (f32::MAX, f32::MIN);
-    let projected: Vec<(Vec2, f32)> = frame.pos.iter().map(|p| proj.project(*p)).collect();
-    for (_, z) in &projected {
-        zlo = zlo.min(*z);
-        zhi = zhi.max(*z);
-    }
-    let zspan = (zhi - zlo).max(1e-6);
-    for i in 0..n {
+
+    let (w, h) = (size.x as usize, size.y as usize);
+    let mut rgba = vec![0u8; 4 * w * h];
+    let mut depth = vec![f32::MIN; w * h];
+    let centre = cam_tf.translation.truncate();
+    // A particle covers its spacing dx, at least one pixel.
+    let side = (frame.dx / scale).max(1.0);
+    let half = 0.5 * side;
+    let tank_owner = frame.solids.first().filter(|s| s.tank).map(|_| 0u16);
+    for i in 0..frame.pos.len() {
         let owner = frame.owner[i];
         if owner.is_some() && !settings.show_boundary_particles {
             continue;
@@ -280,37 +315,55 @@ fn update_particle_mesh(
         {
             continue;
         }
+        let (q, mut z) = proj.project(frame.pos[i]);
+        if frame.dimension < 3 {
+            // Fluid in front of wall particles.
+            z = if owner.is_some() { 0.0 } else { 1.0 };
+        }
         let rgb = match (owner, settings.field) {
-            (Some(0), _) if frame.solids.first().is_some_and(|s| s.tank) => WALL,
+            (Some(o), _) if Some(o) == tank_owner => WALL,
             (Some(_), _) => OBSTACLE,
             (None, ParticleField::Kind) => FLUID,
             (None, _) => colour_map((values[i] - lo) / (hi - lo)),
         };
-        let (q, z) = projected[i];
-        // Depth in [0, 1) for the depth test: nearer particles cover farther ones; boundary
-        // particles sit just behind the fluid in 2D.
-        let depth = if frame.dimension == 3 {
-            (z - zlo) / zspan
-        } else if owner.is_some() {
-            0.0
-        } else {
-            0.5
-        };
-        for (dx, dy) in [(-half, -half), (half, -half), (half, half), (-half, half)] {
-            positions.push([q.x + dx, q.y + dy, depth]);
-            colours.push([rgb[0], rgb[1], rgb[2], 1.0]);
+        let px = (q.x - centre.x) / scale + 0.5 * w as f32;
+        let py = 0.5 * h as f32 - (q.y - centre.y) / scale;
+        // Outward rounding: neighbours overlap by a pixel rather than leave gaps.
+        let (x0, x1) = ((px - half).floor() as i64, (px + half).ceil() as i64);
+        let (y0, y1) = ((py - half).floor() as i64, (py + half).ceil() as i64);
+        if x1 <= 0 || y1 <= 0 || x0 >= w as i64 || y0 >= h as i64 {
+            continue;
+        }
+        let bytes = [
+            (rgb[0] * 255.0) as u8,
+            (rgb[1] * 255.0) as u8,
+            (rgb[2] * 255.0) as u8,
+            255,
+        ];
+        for y in y0.max(0)..y1.max(y0 + 1).min(h as i64) {
+            for x in x0.max(0)..x1.max(x0 + 1).min(w as i64) {
+                let k = y as usize * w + x as usize;
+                if z >= depth[k] {
+                    depth[k] = z;
+                    rgba[4 * k..4 * k + 4].copy_from_slice(&bytes);
+                }
+            }
         }
     }
-    let quads = positions.len() / 4;
-    let mut indices = Vec::with_capacity(6 * quads);
-    for k in 0..quads as u32 {
-        let b = 4 * k;
-        indices.extend_from_slice(&[b, b + 1, b + 2, b, b + 2, b + 3]);
+    if let Some(mut image) = images.get_mut(&target.handle) {
+        let extent = Extent3d {
+            width: size.x,
+            height: size.y,
+            depth_or_array_layers: 1,
+        };
+        if image.texture_descriptor.size != extent {
+            image.resize(extent);
+        }
+        image.data = Some(rgba);
     }
-    if let Some(mut mesh) = meshes.get_mut(&handle.0) {
-        mesh.insert_attribute(Mesh::ATTRIBUTE_POSITION, positions);
-        mesh.insert_attribute(Mesh::ATTRIBUTE_COLOR, colours);
-        mesh.insert_indices(Indices::U32(indices));
+    if let Ok((mut sprite, mut tf)) = sprites.get_mut(target.sprite) {
+        sprite.custom_size = Some(Vec2::new(w as f32, h as f32) * scale);
+        tf.translation = centre.extend(-1.0);
     }
 }
 

@@ -9,6 +9,7 @@ use super::reload::{SceneWatch, watch_scene_file};
 use crate::scene::SceneSpec;
 use bevy::prelude::*;
 use std::path::PathBuf;
+use std::sync::atomic::{AtomicU32, Ordering};
 use std::sync::mpsc::{self, RecvTimeoutError, Sender};
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
@@ -31,17 +32,33 @@ struct Mailbox {
 pub struct SimLink {
     commands: Mutex<Sender<SandboxCommand>>,
     mailbox: Arc<Mutex<Mailbox>>,
+    /// The front end's frame time [µs]; the simulation backs off while it is above the target.
+    frame_time_us: Arc<AtomicU32>,
 }
+
+/// Frame time the window aims for (30 fps) [µs].
+const TARGET_FRAME_US: u32 = 33_000;
 
 impl SimLink {
     /// Starts the simulation thread running `scene`.
-    pub fn spawn(scene: SceneSpec, path: Option<PathBuf>, threads: Option<usize>) -> Self {
+    /// `thread_setup` runs first on the new thread (the window lowers its priority there).
+    pub fn spawn(
+        scene: SceneSpec,
+        path: Option<PathBuf>,
+        threads: Option<usize>,
+        thread_setup: Option<fn()>,
+    ) -> Self {
         let (tx, rx) = mpsc::channel::<SandboxCommand>();
         let mailbox = Arc::new(Mutex::new(Mailbox::default()));
         let mb = mailbox.clone();
+        let frame_time_us = Arc::new(AtomicU32::new(0));
+        let frame_time = frame_time_us.clone();
         std::thread::Builder::new()
             .name("sluice-simulation".into())
             .spawn(move || {
+                if let Some(setup) = thread_setup {
+                    setup();
+                }
                 let mb2 = mb.clone();
                 let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(move || {
                     let mut host = SimHost::new(scene, path, threads);
@@ -53,6 +70,8 @@ impl SimLink {
                     };
                     publish(&mut host);
                     let mut last = Instant::now();
+                    // Rest after stepping, as a multiple of the stepping time.
+                    let mut rest = 0.0f64;
                     loop {
                         let idle = host.status() != crate::sim::SimStatus::Running;
                         let wait = if idle {
@@ -72,10 +91,25 @@ impl SimLink {
                             Err(RecvTimeoutError::Timeout) => {}
                             Err(RecvTimeoutError::Disconnected) => return,
                         }
+                        let t_steps = Instant::now();
                         let steps = host.advance(STEP_BUDGET);
+                        let stepping = t_steps.elapsed();
                         if steps == 0 && !idle {
                             // Ahead of the wanted speed: let the render thread have the cores.
                             std::thread::sleep(Duration::from_millis(2));
+                        }
+                        // Drawing comes first: while the window misses its frame time, the
+                        // simulation rests between steps for a growing multiple of the time it
+                        // stepped (an integral controller on the frame time); it then runs slower
+                        // than real time, and the panel says so.
+                        let ft = frame_time.load(Ordering::Relaxed);
+                        if ft > TARGET_FRAME_US {
+                            rest = (rest + 0.25).min(1.5);
+                        } else if ft < TARGET_FRAME_US * 9 / 10 {
+                            rest = (rest - 0.1).max(0.0);
+                        }
+                        if steps > 0 && rest > 0.0 {
+                            std::thread::sleep(stepping.mul_f64(rest));
                         }
                         if changed
                             || (steps > 0 && last.elapsed() >= FRAME_INTERVAL)
@@ -99,7 +133,14 @@ impl SimLink {
         SimLink {
             commands: Mutex::new(tx),
             mailbox,
+            frame_time_us,
         }
+    }
+
+    /// Tells the simulation how long the front end's frames take.
+    pub fn report_frame_time(&self, seconds: f64) {
+        self.frame_time_us
+            .store((seconds * 1e6).min(u32::MAX as f64) as u32, Ordering::Relaxed);
     }
 
     pub fn send(&self, cmd: SandboxCommand) {
@@ -152,6 +193,8 @@ pub struct SandboxPlugin {
     pub scene: SceneSpec,
     pub path: Option<PathBuf>,
     pub threads: Option<usize>,
+    /// Runs first on the simulation thread.
+    pub thread_setup: Option<fn()>,
 }
 
 impl Plugin for SandboxPlugin {
@@ -160,6 +203,7 @@ impl Plugin for SandboxPlugin {
             self.scene.clone(),
             self.path.clone(),
             self.threads,
+            self.thread_setup,
         ))
         .insert_resource(SceneWatch::new(self.path.clone()))
         .init_resource::<SimView>()

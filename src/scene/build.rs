@@ -238,7 +238,14 @@ pub fn build_particles<const D: usize>(s: &SceneSpec) -> (Particles<D>, Vec<Soli
         }
         let v = b.velocity.as_deref().map(vect::<D>).unwrap_or(Vect::ZERO);
         let start = lo + Vect::splat(0.5 * dx);
-        for_each_lattice_point(start, counts, dx, |x| {
+        let jitter = b.jitter.unwrap_or(0.0) as f32 * dx;
+        let mut seed = 0x9e37_79b9_7f4a_7c15u64 ^ parts.len() as u64;
+        for_each_lattice_point(start, counts, dx, |mut x| {
+            if jitter > 0.0 {
+                for k in 0..D {
+                    x[k] += jitter * (2.0 * unit_random(&mut seed) - 1.0);
+                }
+            }
             let (rho, p, e) = if eos.is_gas() {
                 let rho = b.density.unwrap_or(1.0) as f32;
                 let p = b.pressure.unwrap_or(1.0) as f32;
@@ -344,4 +351,15 @@ pub fn build_particles<const D: usize>(s: &SceneSpec) -> (Particles<D>, Vec<Soli
         });
     }
     (parts, solids)
+}
+
+/// A uniform number in [0, 1) from a splitmix64 sequence: reproducible scene jitter without a
+/// random-number crate in the core.
+fn unit_random(state: &mut u64) -> f32 {
+    *state = state.wrapping_add(0x9e37_79b9_7f4a_7c15);
+    let mut z = *state;
+    z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+    z ^= z >> 31;
+    (z >> 40) as f32 / (1u64 << 24) as f32
 }

@@ -149,6 +149,10 @@ pub struct FluidBlock {
     /// Initial pressure (gases).
     #[serde(default)]
     pub pressure: Option<f64>,
+    /// Random displacement of each particle from the lattice, as a fraction of dx (a disordered
+    /// start; reproducible: the same scene gives the same positions).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub jitter: Option<f64>,
 }
 
 /// A solid body in the fluid.

@@ -298,6 +298,15 @@ pub fn validate(s: &SceneSpec) -> Check {
         if let Some(v) = &b.velocity {
             finite_vec(&format!("{f}.velocity"), v, d)?;
         }
+        if let Some(j) = b.jitter
+            && !(j.is_finite() && (0.0..=0.4).contains(&j))
+        {
+            // Beyond 0.4 dx particles may swap places or start inside a wall.
+            return Err(FieldError::new(
+                format!("{f}.jitter"),
+                format!("must be between 0 and 0.4 (a fraction of dx), got {j}"),
+            ));
+        }
         let mut count = 1.0;
         for a in 0..d {
             let n = ((b.max[a] - b.min[a]) / dx).round();

@@ -1,0 +1,354 @@
+//! Contract: hard cases stay numerically stable. Every scene in `scenes/hard/` runs to its end
+//! time and keeps, at every advection step or at the end as marked:
+//! - `Finite`: every particle value finite (every step);
+//! - `NoPenetration`: no fluid particle more than dx/2 inside a wall or obstacle (end) — a fluid
+//!   particle sits dx/2 from a face at rest, so this allows it to touch the face, not to cross it;
+//! - `NoneLost`: every fluid particle still inside the tank (end): the count is conserved;
+//! - `Density` (liquids): max |ρ−ρ0|/ρ0 ≤ U/c0 (every step). The bound is the water-hammer limit:
+//!   an impact at the reference speed U raises the pressure by at most ρ0·c0·U, i.e. the density by
+//!   ρ0·U/c0 (with the usual c0 = 10·U: 10 %; the guard trips at three times this);
+//! - `Energy`: total energy never more than 1 % above its start (liquids: the scheme only
+//!   dissipates, and time-integration error is far below 1 %; except where a prescribed body does
+//!   work on the water) or, for the closed gas tube, within 1 % of its start;
+//! - `Case`: the case's own physical check (see each test).
+//!
+//! Each case also runs with the `Classic` scheme (Monaghan artificial viscosity, α = 0.02 unless
+//! the case says otherwise). Where Classic fails a check that Riemann passes, the expected list
+//! records it: the seed paper's claim that the Riemann solver is the more robust, tested.
+
+mod common;
+use bevy::prelude::*;
+use sluice::core::particles::Kind;
+use sluice::scene::SceneSpec;
+use sluice::scene::build::derive;
+use sluice::sim::probes::{Probe, ProbeSeries, energy};
+use sluice::sim::{SimStatus, SphState, headless_app, run_headless};
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+enum Check {
+    Completed,
+    Finite,
+    NoPenetration,
+    NoneLost,
+    Density,
+    Energy,
+    Case,
+}
+
+/// What a run measured, for the checks and the failure message.
+#[derive(Debug, Default)]
+struct Outcome {
+    failed: Vec<Check>,
+    status: String,
+    max_penetration_dx: f64,
+    lost: usize,
+    max_density_deviation: f64,
+    density_bound: f64,
+    max_energy_gain: f64,
+    case_value: f64,
+}
+
+/// The case's own check: a value measured during the run and whether it passes.
+type CaseCheck<const D: usize> = fn(&mut World, &mut f64, bool);
+
+fn run_case<const D: usize>(
+    scene: SceneSpec,
+    check_energy: bool,
+    case: CaseCheck<D>,
+) -> Outcome {
+    let d = derive(&scene);
+    let gas = matches!(
+        scene.fluid.eos,
+        sluice::core::eos::EquationOfState::IdealGas { .. }
+    );
+    let mut out = Outcome {
+        density_bound: (d.reference_velocity / d.c0) as f64,
+        ..Default::default()
+    };
+    let mut app = headless_app(scene.clone(), None);
+    let mut e0: Option<f64> = None;
+    let mut finite = true;
+    let mut case_value = f64::NAN;
+    let status = run_headless(&mut app, None, |app| {
+        case(app.world_mut(), &mut case_value, false);
+        let st = app.world().resource::<SphState<D>>();
+        let p = &st.particles;
+        let rho0 = st.scheme.eos.rho0 as f64;
+        for i in 0..p.len() {
+            let ok = p.pos[i].0.iter().chain(&p.vel[i].0).all(|x| x.is_finite())
+                && p.rho[i].is_finite()
+                && p.p[i].is_finite();
+            finite &= ok;
+            if p.kind[i].is_fluid() && !gas {
+                let dev = ((p.rho[i] as f64 - rho0) / rho0).abs();
+                out.max_density_deviation = out.max_density_deviation.max(dev);
+            }
+        }
+        let e: f64 = energy(p, &st.scheme).iter().sum();
+        let e0 = *e0.get_or_insert(e);
+        let gain = if gas {
+            ((e - e0) / e0.abs()).abs()
+        } else {
+            (e - e0) / e0.abs().max(1e-30)
+        };
+        out.max_energy_gain = out.max_energy_gain.max(gain);
+    });
+    out.status = format!("{status:?}");
+    if status != SimStatus::Finished {
+        out.failed.push(Check::Completed);
+    }
+    if !finite {
+        out.failed.push(Check::Finite);
+    }
+    case(app.world_mut(), &mut case_value, true);
+    out.case_value = case_value;
+    let st = app.world().resource::<SphState<D>>();
+    let p = &st.particles;
+    let tank = scene.tank.as_ref().expect("hard cases have a tank");
+    for i in 0..p.len() {
+        if p.kind[i] != Kind::Fluid {
+            continue;
+        }
+        for (k, s) in st.solids.iter().enumerate() {
+            let depth = s.penetration(p.pos[i], st.solid_offsets[k]) / st.dx;
+            out.max_penetration_dx = out.max_penetration_dx.max(depth as f64);
+        }
+        let inside = (0..D).all(|k| {
+            let x = p.pos[i][k] as f64;
+            let open = tank.open_top && k == D - 1;
+            x >= tank.min[k] - 0.5 * st.dx as f64 && (open || x <= tank.max[k] + 0.5 * st.dx as f64)
+        });
+        out.lost += !inside as usize;
+    }
+    if out.max_penetration_dx > 0.5 {
+        out.failed.push(Check::NoPenetration);
+    }
+    if out.lost > 0 {
+        out.failed.push(Check::NoneLost);
+    }
+    if !gas && out.max_density_deviation > out.density_bound {
+        out.failed.push(Check::Density);
+    }
+    if check_energy && out.max_energy_gain > 0.01 {
+        out.failed.push(Check::Energy);
+    }
+    if case_value.is_nan() || case_value < 0.0 {
+        out.failed.push(Check::Case);
+    }
+    out
+}
+
+/// Runs a case with both schemes and compares with the expected outcomes.
+fn hard_case<const D: usize>(
+    file: &str,
+    check_energy: bool,
+    classic_alpha: f64,
+    case: CaseCheck<D>,
+    classic_fails: &[Check],
+) {
+    let riemann = run_case::<D>(common::scene(&format!("hard/{file}"), &[]), check_energy, case);
+    let classic_set = format!(r#"scheme={{"Classic":{{"alpha":{classic_alpha}}}}}"#);
+    let classic = run_case::<D>(
+        common::scene(&format!("hard/{file}"), &[&classic_set]),
+        check_energy,
+        case,
+    );
+    eprintln!("{file}\n  Riemann: {riemann:?}\n  Classic: {classic:?}");
+    assert!(riemann.failed.is_empty(), "{file}: Riemann fails {:?}: {riemann:?}", riemann.failed);
+    let mut expected = classic_fails.to_vec();
+    expected.sort();
+    assert_eq!(
+        classic.failed, expected,
+        "{file}: Classic's failures changed (update the expected list with the reason): {classic:?}"
+    );
+}
+
+/// Value of the probe `name`'s first column over the run (max).
+fn probe_max(world: &mut World, name: &str) -> f64 {
+    let mut q = world.query::<(&Probe, &ProbeSeries)>();
+    q.iter(world)
+        .find(|(p, _)| p.spec.name() == name)
+        .map(|(_, s)| s.rows.iter().map(|r| r[0]).fold(f64::MIN, f64::max))
+        .unwrap_or(f64::NAN)
+}
+
+/// Fluid particles' extreme coordinate along `axis` (max if `upper`).
+fn fluid_extreme<const D: usize>(world: &World, axis: usize, upper: bool) -> f64 {
+    let st = world.resource::<SphState<D>>();
+    let p = &st.particles;
+    let xs = (0..p.len())
+        .filter(|&i| p.kind[i].is_fluid())
+        .map(|i| p.pos[i][axis] as f64);
+    if upper {
+        xs.fold(f64::MIN, f64::max)
+    } else {
+        xs.fold(f64::MAX, f64::min)
+    }
+}
+
+fn max_fluid_speed<const D: usize>(world: &World) -> f64 {
+    let st = world.resource::<SphState<D>>();
+    let p = &st.particles;
+    (0..p.len())
+        .filter(|&i| p.kind[i].is_fluid())
+        .map(|i| p.vel[i].norm() as f64)
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn obstacle_dam_break_to_3_s() {
+    // The water reaches the far wall (x = 0.8 m): the surge front probe passes 0.78 m.
+    hard_case::<2>(
+        "obstacle_dam_break_3s.ron",
+        true,
+        0.02,
+        |w, v, end| {
+            if end {
+                *v = probe_max(w, "front") - 0.78;
+            }
+        },
+        &[],
+    );
+}
+
+#[test]
+fn fast_jet_against_a_wall() {
+    // The jet hits: the wall pressure exceeds the stagnation pressure ρ0·U²/2 = 200 kPa.
+    hard_case::<2>(
+        "fast_jet.ron",
+        true,
+        0.02,
+        |w, v, end| {
+            if end {
+                *v = probe_max(w, "wall") - 2.0e5;
+            }
+        },
+        &[],
+    );
+}
+
+#[test]
+fn still_water_for_20_s() {
+    // Spurious speeds stay below 1 % of √(gH) = 0.02 m/s at the end, and the free surface stays
+    // flat: the three gauges agree within half a spacing (0.01 m) and with the initial 0.4 m.
+    hard_case::<2>(
+        "still_water_20s.ron",
+        true,
+        0.02,
+        |w, v, end| {
+            if !end {
+                return;
+            }
+            let speed = max_fluid_speed::<2>(w);
+            let mut q = w.query::<(&Probe, &ProbeSeries)>();
+            let levels: Vec<f64> = q
+                .iter(w)
+                .filter(|(p, _)| p.spec.name().starts_with("h_"))
+                .map(|(_, s)| s.rows.last().map(|r| r[0]).unwrap_or(f64::NAN))
+                .collect();
+            let spread = levels.iter().fold(f64::MIN, |a, &b| a.max((b - 0.4).abs()));
+            *v = (0.02 - speed).min(0.01 - spread);
+        },
+        &[],
+    );
+}
+
+#[test]
+fn coarse_dam_break_h_over_dx_10() {
+    // Even this coarse, the front crosses the 1.6 m tank.
+    hard_case::<2>(
+        "coarse_dam_break.ron",
+        true,
+        0.02,
+        |w, v, end| {
+            if end {
+                *v = probe_max(w, "front") - 1.5;
+            }
+        },
+        &[],
+    );
+}
+
+#[test]
+fn thin_plate_lets_nothing_through() {
+    // No fluid particle ever gets past the plate's far face (x = 0.61 m).
+    hard_case::<2>(
+        "thin_plate.ron",
+        true,
+        0.02,
+        |w, v, _| {
+            let beyond = 0.61 - fluid_extreme::<2>(w, 0, true);
+            *v = if v.is_nan() { beyond } else { v.min(beyond) };
+        },
+        &[],
+    );
+}
+
+#[test]
+fn obstacle_moved_fast_through_still_water() {
+    // The cylinder travels its prescribed 2 m/s × 0.4 s = 0.8 m (within 1 %). Energy is not
+    // checked: the body does work on the water.
+    hard_case::<2>(
+        "moving_obstacle.ron",
+        false,
+        0.02,
+        |w, v, end| {
+            if end {
+                let st = w.resource::<SphState<2>>();
+                *v = 0.008 - (st.solid_offsets[1][0] as f64 - 0.8).abs();
+            }
+        },
+        &[],
+    );
+}
+
+#[test]
+fn strong_gas_shock_stays_positive() {
+    // Density and pressure stay positive everywhere at every step.
+    hard_case::<1>(
+        "gas_shock_1000.ron",
+        true,
+        1.0,
+        |w, v, _| {
+            let st = w.resource::<SphState<1>>();
+            let p = &st.particles;
+            let min = (0..p.len())
+                .filter(|&i| p.kind[i].is_fluid())
+                .map(|i| p.rho[i].min(p.p[i]) as f64)
+                .fold(f64::MAX, f64::min);
+            *v = if v.is_nan() { min } else { v.min(min) };
+        },
+        &[],
+    );
+}
+
+#[test]
+fn disordered_start_relaxes() {
+    // The disorder relaxes: at the end no particle moves faster than 5 % of √(gH) = 0.086 m/s.
+    hard_case::<2>(
+        "disordered_start.ron",
+        true,
+        0.02,
+        |w, v, end| {
+            if end {
+                *v = 0.086 - max_fluid_speed::<2>(w);
+            }
+        },
+        &[],
+    );
+}
+
+#[test]
+fn spheric_3d_dam_break_to_2_s() {
+    // The water, released at the right end, passes the box's downstream face (x = 0.6635 m).
+    hard_case::<3>(
+        "spheric_3d_coarse.ron",
+        true,
+        0.02,
+        |w, v, _| {
+            let reach = 0.6635 - fluid_extreme::<3>(w, 0, false);
+            *v = if v.is_nan() { reach } else { v.max(reach) };
+        },
+        &[],
+    );
+}
