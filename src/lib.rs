@@ -7,11 +7,11 @@
 
 pub mod cli;
 pub mod core;
+pub mod geometry;
 #[cfg(feature = "gui")]
 pub mod gui;
-pub mod geometry;
 pub mod output;
 pub mod reference;
-pub mod scene;
 pub mod sandbox;
+pub mod scene;
 pub mod sim;

@@ -51,11 +51,7 @@ struct Outcome {
 /// The case's own check: a value measured during the run and whether it passes.
 type CaseCheck<const D: usize> = fn(&mut World, &mut f64, bool);
 
-fn run_case<const D: usize>(
-    scene: SceneSpec,
-    check_energy: bool,
-    case: CaseCheck<D>,
-) -> Outcome {
+fn run_case<const D: usize>(scene: SceneSpec, check_energy: bool, case: CaseCheck<D>) -> Outcome {
     let d = derive(&scene);
     let gas = matches!(
         scene.fluid.eos,
@@ -146,7 +142,11 @@ fn hard_case<const D: usize>(
     case: CaseCheck<D>,
     classic_fails: &[Check],
 ) {
-    let riemann = run_case::<D>(common::scene(&format!("hard/{file}"), &[]), check_energy, case);
+    let riemann = run_case::<D>(
+        common::scene(&format!("hard/{file}"), &[]),
+        check_energy,
+        case,
+    );
     let classic_set = format!(r#"scheme={{"Classic":{{"alpha":{classic_alpha}}}}}"#);
     let classic = run_case::<D>(
         common::scene(&format!("hard/{file}"), &[&classic_set]),
@@ -154,7 +154,11 @@ fn hard_case<const D: usize>(
         case,
     );
     eprintln!("{file}\n  Riemann: {riemann:?}\n  Classic: {classic:?}");
-    assert!(riemann.failed.is_empty(), "{file}: Riemann fails {:?}: {riemann:?}", riemann.failed);
+    assert!(
+        riemann.failed.is_empty(),
+        "{file}: Riemann fails {:?}: {riemann:?}",
+        riemann.failed
+    );
     let mut expected = classic_fails.to_vec();
     expected.sort();
     assert_eq!(
@@ -207,7 +211,8 @@ fn obstacle_dam_break_to_3_s() {
                 *v = probe_max(w, "front") - 0.78;
             }
         },
-        &[],
+        // Classic: the impacts compress it by 12 % (> U/c0 = 10 %); Riemann 4 %.
+        &[Check::Density],
     );
 }
 
@@ -223,7 +228,8 @@ fn fast_jet_against_a_wall() {
                 *v = probe_max(w, "wall") - 2.0e5;
             }
         },
-        &[],
+        // Classic: the impact compresses it to 20 %; Riemann 7.6 %.
+        &[Check::Density],
     );
 }
 
@@ -249,7 +255,9 @@ fn still_water_for_20_s() {
             let spread = levels.iter().fold(f64::MIN, |a, &b| a.max((b - 0.4).abs()));
             *v = (0.02 - speed).min(0.01 - spread);
         },
-        &[],
+        // Classic (with the same density reinitialisation): energy +2.7 % and speeds of 0.4 m/s
+        // after 20 s; Riemann stays below 0.02 m/s.
+        &[Check::Energy, Check::Case],
     );
 }
 
@@ -298,7 +306,8 @@ fn obstacle_moved_fast_through_still_water() {
                 *v = 0.008 - (st.solid_offsets[1][0] as f64 - 0.8).abs();
             }
         },
-        &[],
+        // Classic: 10.3 % ahead of the cylinder; Riemann 3.8 %.
+        &[Check::Density],
     );
 }
 
@@ -318,7 +327,8 @@ fn strong_gas_shock_stays_positive() {
                 .fold(f64::MAX, f64::min);
             *v = if v.is_nan() { min } else { v.min(min) };
         },
-        &[],
+        // Classic: even with α = 1 the pressure goes negative behind the shock at step 4 and the guard stops it.
+        &[Check::Completed, Check::Case],
     );
 }
 
@@ -334,7 +344,8 @@ fn disordered_start_relaxes() {
                 *v = 0.086 - max_fluid_speed::<2>(w);
             }
         },
-        &[],
+        // Classic: energy +3.1 % and speeds still 0.44 m/s at the end; Riemann relaxes to 0.002 m/s.
+        &[Check::Energy, Check::Case],
     );
 }
 
@@ -349,6 +360,7 @@ fn spheric_3d_dam_break_to_2_s() {
             let reach = 0.6635 - fluid_extreme::<3>(w, 0, false);
             *v = if v.is_nan() { reach } else { v.max(reach) };
         },
-        &[],
+        // Classic: compression 12 % at the box; Riemann 3 %.
+        &[Check::Density],
     );
 }

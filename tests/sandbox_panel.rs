@@ -73,8 +73,20 @@ fn live_parameters_reach_the_scheme_without_a_restart() {
     assert_eq!(h.scene().fluid.viscosity, 0.05, "the edited scene follows");
     // An invalid value is refused, naming the field, and changes nothing.
     h.apply(SandboxCommand::Set(Param::CflAcoustic(-1.0)));
-    assert!(h.notice.as_deref().unwrap_or("").contains("cfl"), "{:?}", h.notice);
-    assert_eq!(h.app().world().resource::<SphState<2>>().scheme.cfl.acoustic, 0.4);
+    assert!(
+        h.notice.as_deref().unwrap_or("").contains("cfl"),
+        "{:?}",
+        h.notice
+    );
+    assert_eq!(
+        h.app()
+            .world()
+            .resource::<SphState<2>>()
+            .scheme
+            .cfl
+            .acoustic,
+        0.4
+    );
 }
 
 #[test]
@@ -125,10 +137,16 @@ fn dragging_moves_an_obstacle_whose_particles_carry_its_velocity() {
     let st = h.app().world().resource::<SphState<2>>();
     let k = 1; // solid 0 is the tank
     let v = st.solids[k].velocity;
-    assert!(v[0] > 0.0 && v[1].abs() < 1e-6, "moves toward the target: {v:?}");
+    assert!(
+        v[0] > 0.0 && v[1].abs() < 1e-6,
+        "moves toward the target: {v:?}"
+    );
     for i in 0..st.particles.len() {
         if st.particles.kind[i] == sluice::core::particles::Kind::Boundary(k as u16) {
-            assert_eq!(st.particles.vel[i], v, "boundary particles carry the body's velocity");
+            assert_eq!(
+                st.particles.vel[i], v,
+                "boundary particles carry the body's velocity"
+            );
         }
     }
     // Never faster than U_ref, whatever the cursor does.
@@ -182,7 +200,10 @@ fn obstacles_add_delete_and_save_round_trip() {
     }));
     assert_eq!(h.scene().obstacles.len(), n0 + 1);
     assert!(
-        h.notice.as_deref().unwrap_or("").contains("overlaps obstacle"),
+        h.notice
+            .as_deref()
+            .unwrap_or("")
+            .contains("overlaps obstacle"),
         "{:?}",
         h.notice
     );
@@ -198,7 +219,8 @@ fn obstacles_add_delete_and_save_round_trip() {
 fn wait(link: &SimLink, what: &str, pred: impl Fn(&sluice::sandbox::Frame) -> bool) {
     let (_, serial, _) = link.latest();
     assert!(
-        link.wait_for(serial, Duration::from_secs(120), pred).is_some(),
+        link.wait_for(serial, Duration::from_secs(120), pred)
+            .is_some(),
         "timed out waiting for: {what}"
     );
 }

@@ -168,3 +168,55 @@ fn the_cli_writes_nothing_for_a_bad_scene() {
     );
     let _ = std::fs::remove_file(&scene);
 }
+
+/// Non-finite numbers, absurd steps and unknown names written into the file itself (RON reads
+/// `NaN` and `inf`): each is refused naming the field, or the line and column.
+#[test]
+fn hostile_values_in_the_file_are_refused() {
+    let cases: &[(&str, &str, &str)] = &[
+        ("end_time: 0.1", "end_time: NaN", "end_time"),
+        (
+            "particle_spacing: 0.02",
+            "particle_spacing: inf",
+            "particle_spacing",
+        ),
+        ("density: 1000.0", "density: NaN", "fluid.density"),
+        ("viscosity: 0.001", "viscosity: -inf", "fluid.viscosity"),
+        ("gravity: [0.0, -9.81]", "gravity: [0.0, NaN]", "gravity"),
+        ("at: [1.0, 0.05]", "at: [1.0, inf]", "probes[0].at"),
+        (
+            "end_time: 0.1",
+            "end_time: 0.1, cfl: (advection: 0.0)",
+            "cfl",
+        ),
+        (
+            "end_time: 0.1",
+            "end_time: 0.1, cfl: (acoustic: 1e-30)",
+            "cfl",
+        ),
+        (
+            "max: [0.4, 0.4])]",
+            "max: [0.4, 0.4], jitter: Some(0.9))]",
+            "fluid_blocks[0].jitter",
+        ),
+        (
+            "effects: [Gravity, Viscosity]",
+            "effects: [Gravity, Magic]",
+            "case.ron:6:",
+        ),
+        ("max: [0.7, 0.1]", "max: [0.5, 0.1]", "obstacles[0].shape"),
+        (
+            "particle_spacing: 0.02",
+            "particle_spacing: 1e-9",
+            "particle_spacing",
+        ),
+    ];
+    for (from, to, expect) in cases {
+        assert!(GOOD.contains(from), "{from}");
+        let text = GOOD.replacen(from, to, 1);
+        let e = parse_scene(&text, Path::new("case.ron"), &[])
+            .expect_err(&format!("accepted `{to}`"))
+            .to_string();
+        assert!(e.contains(expect), "`{to}`: `{e}` should name `{expect}`");
+    }
+}

@@ -62,14 +62,23 @@ fn window_draws_particles_and_panel_under_xvfb() {
     let out = Command::new("xvfb-run")
         .args(["-a", "-s", "-screen 0 1400x860x24", bin(), "run"])
         .arg(root().join("scenes/dam_break_obstacle_2d.ron"))
-        .args(["--set", "particle_spacing=0.004", "--frames", "120", "--screenshot"])
+        .args([
+            "--set",
+            "particle_spacing=0.004",
+            "--frames",
+            "120",
+            "--screenshot",
+        ])
         .arg(&shot)
         .current_dir(root())
         .output()
         .expect("xvfb-run starts");
     let stdout = String::from_utf8_lossy(&out.stdout);
     let stderr = String::from_utf8_lossy(&out.stderr);
-    eprintln!("--- stdout\n{stdout}\n--- stderr (tail)\n{}", tail(&stderr, 30));
+    eprintln!(
+        "--- stdout\n{stdout}\n--- stderr (tail)\n{}",
+        tail(&stderr, 30)
+    );
     eprintln!("screenshot saved at {}", shot.display());
     assert!(out.status.success(), "exit status {:?}", out.status);
     assert!(!stderr.contains("panicked"), "no panic");
@@ -87,7 +96,11 @@ fn window_draws_particles_and_panel_under_xvfb() {
     let (w, h, px) = read_png(&shot);
     assert!(w >= 800 && h >= 500, "window-sized screenshot: {w}x{h}");
     let distinct: std::collections::HashSet<[u8; 3]> = px.iter().copied().collect();
-    assert!(distinct.len() > 100, "not a blank image: {} colours", distinct.len());
+    assert!(
+        distinct.len() > 100,
+        "not a blank image: {} colours",
+        distinct.len()
+    );
     // The panel: egui's light text on the left 330 px.
     let panel_text = (0..h)
         .flat_map(|y| (0..330.min(w)).map(move |x| (x, y)))
@@ -96,7 +109,10 @@ fn window_draws_particles_and_panel_under_xvfb() {
             p.iter().map(|&c| c as u32).sum::<u32>() > 3 * 150
         })
         .count();
-    assert!(panel_text > 1500, "panel text drawn: {panel_text} light pixels");
+    assert!(
+        panel_text > 1500,
+        "panel text drawn: {panel_text} light pixels"
+    );
     // The particles: saturated colour-map pixels right of the panel, above the plots.
     let particles = (0..h.saturating_sub(250))
         .flat_map(|y| (340.min(w)..w).map(move |x| (x, y)))
@@ -106,7 +122,10 @@ fn window_draws_particles_and_panel_under_xvfb() {
             mx - mn > 60
         })
         .count();
-    assert!(particles > 5000, "particles drawn: {particles} coloured pixels");
+    assert!(
+        particles > 5000,
+        "particles drawn: {particles} coloured pixels"
+    );
 }
 
 fn tail(s: &str, n: usize) -> String {

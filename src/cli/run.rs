@@ -30,7 +30,12 @@ pub struct RunArgs {
     #[arg(long, conflicts_with = "headless")]
     pub frames: Option<u32>,
     /// Window: save a screenshot (PNG) after --frames frames.
-    #[arg(long, value_name = "FILE.png", requires = "frames", conflicts_with = "headless")]
+    #[arg(
+        long,
+        value_name = "FILE.png",
+        requires = "frames",
+        conflicts_with = "headless"
+    )]
     pub screenshot: Option<PathBuf>,
     /// Stop at this simulated time [s] instead of the scene's end_time.
     #[arg(long)]
@@ -96,7 +101,9 @@ pub fn run(args: &RunArgs) -> i32 {
         #[cfg(not(feature = "gui"))]
         {
             if args.frames.is_some() || args.screenshot.is_some() {
-                eprintln!("error: --frames and --screenshot need the window, and this build has none (built without the `gui` feature)");
+                eprintln!(
+                    "error: --frames and --screenshot need the window, and this build has none (built without the `gui` feature)"
+                );
                 return 2;
             }
             eprintln!(

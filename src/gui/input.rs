@@ -63,7 +63,10 @@ fn mouse(
     motion: Res<AccumulatedMouseMotion>,
     mut wheel: MessageReader<MouseWheel>,
     windows: Query<&Window>,
-    mut camera: Query<(&Camera, &GlobalTransform, &mut Transform, &mut Projection), With<SimCamera>>,
+    mut camera: Query<
+        (&Camera, &GlobalTransform, &mut Transform, &mut Projection),
+        With<SimCamera>,
+    >,
     view: Res<SimView>,
     mut settings: ResMut<ViewSettings>,
     mut drag: ResMut<LeftDrag>,
@@ -107,7 +110,10 @@ fn mouse(
     if buttons.just_pressed(MouseButton::Left)
         && let (Some(c), Some(w)) = (cursor, world)
     {
-        *drag = LeftDrag::Space { at: c, moved: false };
+        *drag = LeftDrag::Space {
+            at: c,
+            moved: false,
+        };
         // An obstacle under the cursor? (2D: its shape; 3D: its projected outline's box.)
         for s in frame.solids.iter().filter(|s| s.draggable) {
             let hit = if frame.dimension < 3 {

@@ -144,7 +144,10 @@ fn scene_section(
         .width(220.0)
         .show_ui(ui, |ui| {
             for p in state.scenes.clone() {
-                if ui.selectable_label(false, p.display().to_string()).clicked() {
+                if ui
+                    .selectable_label(false, p.display().to_string())
+                    .clicked()
+                {
                     match load_scene(&p, &[]) {
                         Ok(s) => {
                             watch.switch_to(p.clone());
@@ -180,7 +183,11 @@ fn run_section(ui: &mut egui::Ui, frame: &Frame, send: &mut impl FnMut(SandboxCo
         {
             send(SandboxCommand::TogglePause);
         }
-        if ui.button("step").on_hover_text("S: one advection step").clicked() {
+        if ui
+            .button("step")
+            .on_hover_text("S: one advection step")
+            .clicked()
+        {
             send(SandboxCommand::Step);
         }
         if ui.button("reset").on_hover_text("R").clicked() {
@@ -318,7 +325,11 @@ fn params_section(ui: &mut egui::Ui, frame: &Frame, send: &mut impl FnMut(Sandbo
         let mut g = s.gravity.get(dim - 1).copied().unwrap_or(0.0);
         ui.label("gravity (vertical) [m/s²]");
         if ui
-            .add(egui::DragValue::new(&mut g).speed(0.05).range(-100.0..=100.0))
+            .add(
+                egui::DragValue::new(&mut g)
+                    .speed(0.05)
+                    .range(-100.0..=100.0),
+            )
             .changed()
         {
             let mut v = s.gravity.clone();
@@ -487,11 +498,21 @@ fn diagnostics_section(ui: &mut egui::Ui, frame: &Frame, render_ms: f64) {
             "particle-steps/s",
             format!("{:.2} M", d.particle_steps_per_s / 1e6),
         );
-        for (k, name) in ["sync", "binning", "density", "forces", "integration", "diagnostics"]
-            .iter()
-            .enumerate()
+        for (k, name) in [
+            "sync",
+            "binning",
+            "density",
+            "forces",
+            "integration",
+            "diagnostics",
+        ]
+        .iter()
+        .enumerate()
         {
-            row(&format!("{name} [ms/step]"), format!("{:.2}", d.stage_ms[k]));
+            row(
+                &format!("{name} [ms/step]"),
+                format!("{:.2}", d.stage_ms[k]),
+            );
         }
         row("rendering [ms/frame]", format!("{render_ms:.1}"));
         row(
@@ -557,21 +578,20 @@ fn plots(ui: &mut egui::Ui, frame: &Frame) {
                     if p.reference.is_some() {
                         plot = plot.legend(Legend::default().position(egui_plot::Corner::LeftTop));
                     }
-                    plot
-                        .show(ui, |pu| {
-                            if let Some(r) = &p.reference {
-                                let upto = frame.time.max(0.05) * 1.5;
-                                let pts: Vec<[f64; 2]> =
-                                    r.iter().filter(|q| q[0] <= upto).copied().collect();
-                                pu.points(
-                                    Points::new(p.reference_label.clone(), PlotPoints::from(pts))
-                                        .radius(1.5)
-                                        .color(egui::Color32::from_rgb(240, 160, 60)),
-                                );
-                            }
-                            let pts: Vec<[f64; 2]> = thin(&p.points, 2000);
-                            pu.line(Line::new("Sluice", PlotPoints::from(pts)));
-                        });
+                    plot.show(ui, |pu| {
+                        if let Some(r) = &p.reference {
+                            let upto = frame.time.max(0.05) * 1.5;
+                            let pts: Vec<[f64; 2]> =
+                                r.iter().filter(|q| q[0] <= upto).copied().collect();
+                            pu.points(
+                                Points::new(p.reference_label.clone(), PlotPoints::from(pts))
+                                    .radius(1.5)
+                                    .color(egui::Color32::from_rgb(240, 160, 60)),
+                            );
+                        }
+                        let pts: Vec<[f64; 2]> = thin(&p.points, 2000);
+                        pu.line(Line::new("Sluice", PlotPoints::from(pts)));
+                    });
                 });
             }
         });

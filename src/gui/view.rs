@@ -86,9 +86,11 @@ pub fn projector_for(frame: &Frame, settings: &ViewSettings) -> Projector {
         .iter()
         .find(|s| s.tank)
         .and_then(|s| match &s.shape {
-            ShapeSpec::Box { min, max } => Some(Vec3::from_array(pad(
-                &min.iter().zip(max).map(|(a, b)| 0.5 * (a + b)).collect::<Vec<_>>(),
-            ))),
+            ShapeSpec::Box { min, max } => Some(Vec3::from_array(pad(&min
+                .iter()
+                .zip(max)
+                .map(|(a, b)| 0.5 * (a + b))
+                .collect::<Vec<_>>()))),
             _ => None,
         })
         .unwrap_or(Vec3::ZERO);
@@ -116,7 +118,11 @@ pub fn colour_map(t: f32) -> [f32; 3] {
         [0.478, 0.821, 0.318],
         [0.993, 0.906, 0.144],
     ];
-    let t = if t.is_finite() { t.clamp(0.0, 1.0) } else { 0.0 };
+    let t = if t.is_finite() {
+        t.clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
     let x = t * (STOPS.len() - 1) as f32;
     let k = (x.floor() as usize).min(STOPS.len() - 2);
     let f = x - k as f32;
@@ -272,7 +278,10 @@ fn draw_particles(
     let Projection::Orthographic(ortho) = proj else {
         return;
     };
-    let size = UVec2::new(window.physical_width().max(1), window.physical_height().max(1));
+    let size = UVec2::new(
+        window.physical_width().max(1),
+        window.physical_height().max(1),
+    );
     // World units per physical pixel.
     let scale = ortho.scale / window.scale_factor();
     let key = (cam_tf.translation, scale, size);
@@ -292,7 +301,11 @@ fn draw_particles(
                 hi = hi.max(values[i]);
             }
         }
-        if lo > hi { (0.0, 1.0) } else { (lo, hi.max(lo + 1e-6)) }
+        if lo > hi {
+            (0.0, 1.0)
+        } else {
+            (lo, hi.max(lo + 1e-6))
+        }
     });
     *range_out = ColourRange { min: lo, max: hi };
 

@@ -6,8 +6,8 @@ use std::path::Path;
 
 /// The numeric rows of a table file.
 pub fn read_table(path: &Path) -> Result<Vec<Vec<f64>>, String> {
-    let text =
-        std::fs::read_to_string(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
     Ok(parse_table(&text))
 }
 

@@ -41,10 +41,16 @@ pub enum SandboxCommand {
     /// Delete the obstacle with this index in `scene.obstacles` (restarts the scene).
     DeleteObstacle(usize),
     /// Drag the obstacle with this index toward a displacement from its start position [m].
-    Drag { obstacle: usize, target: Vec<f64> },
+    Drag {
+        obstacle: usize,
+        target: Vec<f64>,
+    },
     EndDrag,
     /// Write the edited scene (obstacles where they were dragged) to a RON file.
     Save(PathBuf),
     /// Replace the scene (scene picker, or the open file changed on disk).
-    Load { scene: Box<SceneSpec>, path: Option<PathBuf> },
+    Load {
+        scene: Box<SceneSpec>,
+        path: Option<PathBuf>,
+    },
 }

@@ -414,8 +414,8 @@ impl SimHost {
         if wall > 0.2 || steps > 0 {
             let mut stage_ms = [0.0; 6];
             for (k, ms) in stage_ms.iter_mut().enumerate() {
-                *ms = 1e3 * (now.stage_seconds[k] - self.mark.stage_seconds[k])
-                    / steps.max(1) as f64;
+                *ms =
+                    1e3 * (now.stage_seconds[k] - self.mark.stage_seconds[k]) / steps.max(1) as f64;
             }
             self.diagnostics.stage_ms = stage_ms;
             self.diagnostics.particle_steps_per_s =

@@ -139,8 +139,10 @@ impl SimLink {
 
     /// Tells the simulation how long the front end's frames take.
     pub fn report_frame_time(&self, seconds: f64) {
-        self.frame_time_us
-            .store((seconds * 1e6).min(u32::MAX as f64) as u32, Ordering::Relaxed);
+        self.frame_time_us.store(
+            (seconds * 1e6).min(u32::MAX as f64) as u32,
+            Ordering::Relaxed,
+        );
     }
 
     pub fn send(&self, cmd: SandboxCommand) {

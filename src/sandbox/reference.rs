@@ -6,7 +6,10 @@ use std::path::Path;
 
 /// (probe name, legend label, points in seconds and the probe's unit) for every probe of `scene`
 /// that names reference data; a file that cannot be read gives an empty curve and says so.
-pub fn curves(scene: &SceneSpec, scene_path: Option<&Path>) -> Vec<(String, String, Vec<[f64; 2]>)> {
+pub fn curves(
+    scene: &SceneSpec,
+    scene_path: Option<&Path>,
+) -> Vec<(String, String, Vec<[f64; 2]>)> {
     scene
         .probes
         .iter()

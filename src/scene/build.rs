@@ -8,7 +8,6 @@ use crate::core::scheme::{Cfl, Scheme, SolidMotion};
 use crate::core::summation::lattice_sigma;
 use crate::core::vector::Vect;
 use crate::geometry::SolidShape;
-use crate::geometry::shape::for_each_lattice_point;
 
 /// What a solid is, for leak checks and drawing.
 #[derive(Clone, Debug)]
@@ -50,6 +49,60 @@ impl<const D: usize> SolidInfo<D> {
             SolidGeometry::Tank { .. } => 0.0,
             SolidGeometry::Obstacle { shape } => -shape.signed_distance(p - offset),
         }
+    }
+}
+
+impl<const D: usize> SolidInfo<D> {
+    /// For a point inside the solid's material: the outward unit normal of the nearest face and
+    /// how deep the point is (None outside).
+    pub fn push_out(&self, p: Vect<D>, offset: Vect<D>) -> Option<(Vect<D>, f32)> {
+        let depth = self.penetration(p, offset);
+        if depth <= 0.0 {
+            return None;
+        }
+        let mut n = Vect::<D>::ZERO;
+        match &self.geometry {
+            SolidGeometry::Tank {
+                interior: SolidShape::Box { min, max },
+                open_top,
+            } => {
+                // The face the point is deepest beyond; its normal points into the tank.
+                let mut best = f32::MIN;
+                for k in 0..D {
+                    let below = min[k] + offset[k] - p[k];
+                    if below > best {
+                        best = below;
+                        n = Vect::ZERO;
+                        n[k] = 1.0;
+                    }
+                    let above = p[k] - max[k] - offset[k];
+                    if !(*open_top && k == D - 1) && above > best {
+                        best = above;
+                        n = Vect::ZERO;
+                        n[k] = -1.0;
+                    }
+                }
+            }
+            SolidGeometry::Tank { .. } => return None,
+            SolidGeometry::Obstacle { shape } => {
+                // Outward normal from the signed distance's gradient (central differences).
+                let q = p - offset;
+                let eps = 1e-4f32;
+                for k in 0..D {
+                    let mut a = q;
+                    let mut b = q;
+                    a[k] += eps;
+                    b[k] -= eps;
+                    n[k] = shape.signed_distance(a) - shape.signed_distance(b);
+                }
+                let len = n.norm();
+                if !(len > 0.0) {
+                    return None;
+                }
+                n = n * (1.0 / len);
+            }
+        }
+        Some((n, depth))
     }
 }
 
@@ -237,10 +290,24 @@ pub fn build_particles<const D: usize>(s: &SceneSpec) -> (Particles<D>, Vec<Soli
             counts[k] = ((hi[k] - lo[k]) / dx).round().max(1.0) as usize;
         }
         let v = b.velocity.as_deref().map(vect::<D>).unwrap_or(Vect::ZERO);
-        let start = lo + Vect::splat(0.5 * dx);
+        // The block is filled exactly: a length that is not a multiple of dx gets a spacing
+        // stretched by under dx/(2n), never particles past its faces (at dx = 5 cm the SPHERIC
+        // column's 1.228 m would otherwise end 2.2 cm inside the far wall and be blown off it).
+        let mut step = Vect::<D>::ZERO;
+        for k in 0..D {
+            step[k] = (hi[k] - lo[k]) / counts[k] as f32;
+        }
+        let block_volume: f32 = step.0.iter().product();
         let jitter = b.jitter.unwrap_or(0.0) as f32 * dx;
         let mut seed = 0x9e37_79b9_7f4a_7c15u64 ^ parts.len() as u64;
-        for_each_lattice_point(start, counts, dx, |mut x| {
+        let total: usize = counts.iter().product();
+        for code in 0..total {
+            let mut x = lo;
+            let mut c = code;
+            for k in 0..D {
+                x[k] += ((c % counts[k]) as f32 + 0.5) * step[k];
+                c /= counts[k];
+            }
             if jitter > 0.0 {
                 for k in 0..D {
                     x[k] += jitter * (2.0 * unit_random(&mut seed) - 1.0);
@@ -257,14 +324,15 @@ pub fn build_particles<const D: usize>(s: &SceneSpec) -> (Particles<D>, Vec<Soli
                 (eos.density_for_pressure(p), p, 0.0)
             };
             let c = eos.sound_speed(rho, p);
-            // Mass from the block's density: a liquid particle holds ρ0·dx^D whatever its compression.
+            // Mass from the block's density and its particles' share of the block's volume: a
+            // liquid particle holds ρ0·V whatever its compression.
             let mass = if eos.is_gas() {
-                rho * cell_volume
+                rho * block_volume
             } else {
-                rho0 * cell_volume
+                rho0 * block_volume
             };
             parts.push(Kind::Fluid, x, v, rho, p, c, e, mass);
-        });
+        }
     }
 
     let thickness = dr.wall_layers as f32 * dx;

@@ -133,6 +133,44 @@ pub fn half_kick_density_half_drift<const D: usize>(
 ) {
     integrate::kick_density(&mut st.particles, 0.5 * dt.0);
     integrate::drift(&mut st.particles, 0.5 * dt.0);
+    keep_fluid_out_of_solids(&mut st);
+}
+
+/// The walls' last line of defence: a fluid particle that has crossed a wall or obstacle face is
+/// put back on the face and loses its velocity into the solid (relative to the solid's motion).
+/// The Riemann wall state normally keeps fluid dx/2 off a face; where a solid is thinner than the
+/// kernel support (a plate one dx thick) its single particle layer cannot, and without this the
+/// water of a dam break streamed through such a plate. A sub-step moves a particle a small
+/// fraction of dx, so it is caught just past the face it crossed, never past a plate's middle.
+pub fn keep_fluid_out_of_solids<const D: usize>(st: &mut SphState<D>) {
+    use rayon::prelude::*;
+    let SphState {
+        particles,
+        solids,
+        solid_offsets,
+        scheme,
+        ..
+    } = st;
+    let (pos, vel, kind) = (&mut particles.pos, &mut particles.vel, &particles.kind);
+    pos.par_iter_mut()
+        .zip(vel.par_iter_mut())
+        .zip(kind.par_iter())
+        .with_min_len(1024)
+        .for_each(|((x, v), k)| {
+            if !k.is_fluid() {
+                return;
+            }
+            for (s, (solid, offset)) in solids.iter().zip(solid_offsets.iter()).enumerate() {
+                if let Some((n, depth)) = solid.push_out(*x, *offset) {
+                    *x += n * depth;
+                    let wall_v = scheme.solids[s].velocity;
+                    let vn = (*v - wall_v).dot(n);
+                    if vn < 0.0 {
+                        *v -= n * vn;
+                    }
+                }
+            }
+        });
 }
 
 /// Advance the clock by the step just taken.
