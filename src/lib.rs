@@ -15,3 +15,4 @@ pub mod reference;
 pub mod sandbox;
 pub mod scene;
 pub mod sim;
+pub mod validation;

@@ -1,13 +1,14 @@
 //! The `sluice` binary.
 
 use clap::Parser;
-use sluice::cli::{Cli, Command, DEFAULT_SCENE, bench, run};
+use sluice::cli::{Cli, Command, DEFAULT_SCENE, bench, run, validate};
 
 fn main() {
     let cli = Cli::parse();
     let code = match cli.command {
         Some(Command::Run(args)) => run::run(&args),
         Some(Command::Bench(args)) => bench::bench(&args),
+        Some(Command::Validate(args)) => validate::validate(&args),
         None => {
             // No arguments: the default scene in the window (headless in a build without one,
             // where, like `run`, it refuses to overwrite earlier results without --force).

@@ -8,7 +8,7 @@
 //! error for 2 ≤ T ≤ 2.5 below 10%, and the front never lags the table by more than 3%.
 
 mod common;
-use sluice::reference::martin_moyce::{relative_errors, surge_front_table};
+use sluice::reference::martin_moyce::{FrontErrors, relative_errors, summarise, surge_front_table};
 use sluice::sim::probes::scaled_series;
 
 #[test]
@@ -28,13 +28,9 @@ fn surge_front_follows_martin_and_moyce() {
     for (t, e) in &errors {
         println!("T = {t:.2}: Z error {:+.1}%", 100.0 * e);
     }
-    let worst = errors.iter().map(|e| e.1.abs()).fold(0.0, f64::max);
-    let late = errors
-        .iter()
-        .filter(|e| e.0 >= 2.0)
-        .map(|e| e.1.abs())
-        .fold(0.0, f64::max);
-    let lag = errors.iter().map(|e| -e.1).fold(f64::MIN, f64::max);
+    let FrontErrors {
+        worst, late, lag, ..
+    } = summarise(&errors);
     println!(
         "max |Z error| for T <= 2.5: {:.1}%, for 2 <= T <= 2.5: {:.1}%",
         100.0 * worst,

@@ -1,7 +1,8 @@
-//! The `sluice` command line: `run`, `bench`.
+//! The `sluice` command line: `run`, `bench`, `validate`.
 
 pub mod bench;
 pub mod run;
+pub mod validate;
 
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
@@ -23,6 +24,8 @@ pub enum Command {
     Run(run::RunArgs),
     /// Fixed benchmark cases: throughput, time to solution and stage shares.
     Bench(bench::BenchArgs),
+    /// Validation against experiments and exact solutions: report.md, CSVs and PNG plots.
+    Validate(validate::ValidateArgs),
 }
 
 /// The scene a bare `sluice` runs.

@@ -33,3 +33,24 @@ pub fn relative_errors(sim: &[(f64, f64)], table: &[(f64, f64)], t_max: f64) -> 
         .filter_map(|&(t, z)| interpolate(sim, t).map(|zs| (t, (zs - z) / z)))
         .collect()
 }
+
+/// Summary of relative front errors: largest |error|, largest |error| for T ≥ 2 (after the
+/// gate's effect), largest lag behind the table, and the RMS.
+#[derive(Clone, Copy, Debug)]
+pub struct FrontErrors {
+    pub worst: f64,
+    pub late: f64,
+    pub lag: f64,
+    pub rms: f64,
+}
+
+pub fn summarise(errors: &[(f64, f64)]) -> FrontErrors {
+    let abs_max =
+        |it: &mut dyn Iterator<Item = &(f64, f64)>| it.map(|e| e.1.abs()).fold(0.0, f64::max);
+    FrontErrors {
+        worst: abs_max(&mut errors.iter()),
+        late: abs_max(&mut errors.iter().filter(|e| e.0 >= 2.0)),
+        lag: errors.iter().map(|e| -e.1).fold(f64::MIN, f64::max),
+        rms: (errors.iter().map(|e| e.1 * e.1).sum::<f64>() / errors.len().max(1) as f64).sqrt(),
+    }
+}

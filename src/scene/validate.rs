@@ -184,6 +184,21 @@ pub fn validate(s: &SceneSpec) -> Check {
     positive("cfl.advection", s.cfl.advection)?;
     positive("cfl.acoustic", s.cfl.acoustic)?;
     positive("cfl.viscous", s.cfl.viscous)?;
+    // A tiny CFL number is a run that never ends (1e-3 already means ~1000× the usual steps).
+    for (k, v) in [
+        ("cfl.advection", s.cfl.advection),
+        ("cfl.acoustic", s.cfl.acoustic),
+        ("cfl.viscous", s.cfl.viscous),
+    ] {
+        if v < 1e-3 {
+            return Err(FieldError::new(
+                k,
+                format!(
+                    "{v} is too small (at least 0.001; the usual values are 0.1-0.6): the run would take forever"
+                ),
+            ));
+        }
+    }
     if s.cfl.advection > 1.0 || s.cfl.acoustic > 1.0 || s.cfl.viscous > 1.0 {
         return Err(FieldError::new(
             "cfl",

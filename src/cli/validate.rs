@@ -1,0 +1,64 @@
+//! `sluice validate [CASE ...] [--quick] --out DIR`: runs validation cases and writes report.md,
+//! a CSV and a PNG per case.
+
+use crate::validation::cases::{CASES, run_case};
+use crate::validation::report;
+use clap::Args;
+use std::path::PathBuf;
+
+#[derive(Args, Debug, Clone)]
+pub struct ValidateArgs {
+    /// Cases to run (default: all): martin_moyce, buchner, sod, hydrostatic.
+    pub cases: Vec<String>,
+    /// Coarse resolutions (what CI runs).
+    #[arg(long)]
+    pub quick: bool,
+    /// Output directory.
+    #[arg(long, default_value = "out/validate")]
+    pub out: PathBuf,
+}
+
+/// Returns the exit code: 0 if every metric passes, 1 if one fails, 2 on errors.
+pub fn validate(args: &ValidateArgs) -> i32 {
+    let ids: Vec<String> = if args.cases.is_empty() {
+        CASES.iter().map(|s| s.to_string()).collect()
+    } else {
+        args.cases.clone()
+    };
+    let root = std::env::current_dir().unwrap_or_default();
+    let mut results = vec![];
+    for id in &ids {
+        eprintln!(
+            "validate: {id}{} …",
+            if args.quick { " (quick)" } else { "" }
+        );
+        match run_case(id, args.quick, &root) {
+            Ok(r) => {
+                for m in &r.metrics {
+                    eprintln!(
+                        "  {}: {:.4} (tolerance {}) {}",
+                        m.name,
+                        m.value,
+                        m.tolerance,
+                        if m.pass() { "pass" } else { "FAIL" }
+                    );
+                }
+                results.push(r);
+            }
+            Err(e) => {
+                eprintln!("error: {id}: {e}");
+                return 2;
+            }
+        }
+    }
+    if let Err(e) = report::write(&args.out, &results, args.quick) {
+        eprintln!("error: {e}");
+        return 2;
+    }
+    eprintln!("report: {}", args.out.join("report.md").display());
+    if results.iter().all(|r| r.pass()) {
+        0
+    } else {
+        1
+    }
+}

@@ -1,0 +1,52 @@
+//! `sluice validate`: runs validation cases, compares each with its reference (experiment or exact
+//! solution) and reports metrics with their tolerances, CSVs of both series and PNG plots.
+
+pub mod cases;
+pub mod plot;
+pub mod report;
+
+/// One measured number, the tolerance it is held to, and why that tolerance.
+#[derive(Clone, Debug)]
+pub struct Metric {
+    pub name: String,
+    pub value: f64,
+    pub tolerance: f64,
+    pub unit: &'static str,
+    pub reason: &'static str,
+}
+
+impl Metric {
+    pub fn pass(&self) -> bool {
+        self.value.is_finite() && self.value.abs() <= self.tolerance
+    }
+}
+
+/// A series to plot and tabulate.
+#[derive(Clone, Debug)]
+pub struct Curve {
+    pub label: String,
+    pub points: Vec<(f64, f64)>,
+    /// Reference data are drawn as markers, simulations as lines.
+    pub markers: bool,
+}
+
+/// The outcome of one case.
+#[derive(Clone, Debug)]
+pub struct CaseResult {
+    pub id: &'static str,
+    pub title: String,
+    pub reference: String,
+    pub x_label: String,
+    pub y_label: String,
+    pub curves: Vec<Curve>,
+    pub metrics: Vec<Metric>,
+    pub particles: usize,
+    pub dx: f64,
+    pub wall_s: f64,
+}
+
+impl CaseResult {
+    pub fn pass(&self) -> bool {
+        self.metrics.iter().all(Metric::pass)
+    }
+}

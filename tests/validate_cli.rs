@@ -1,0 +1,51 @@
+//! Contract: `sluice validate CASE... --quick --out DIR` runs the cases and writes `report.md`
+//! (every metric with its tolerance, reason and pass/fail), a CSV of both series and a PNG plot
+//! per case, and exits 0 when every metric passes. Sod and the hydrostatic tank are the cheap
+//! cases: their tolerances are those of tests/sod_shock_tube.rs and tests/hydrostatic.rs.
+
+use std::process::Command;
+
+#[test]
+fn validate_writes_report_csv_and_plots() {
+    let dir = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("validate-quick");
+    let _ = std::fs::remove_dir_all(&dir);
+    let out = Command::new(env!("CARGO_BIN_EXE_sluice"))
+        .args(["validate", "sod", "hydrostatic", "--quick", "--out"])
+        .arg(&dir)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{stderr}");
+    let report = std::fs::read_to_string(dir.join("report.md")).unwrap();
+    for needle in [
+        "## sod",
+        "## hydrostatic",
+        "L1(ρ)",
+        "side-wall force",
+        "tolerance",
+        "pass",
+    ] {
+        assert!(
+            report.contains(needle),
+            "report.md lacks `{needle}`:\n{report}"
+        );
+    }
+    assert!(!report.contains("FAIL"), "{report}");
+    for case in ["sod", "hydrostatic"] {
+        let csv = std::fs::read_to_string(dir.join(format!("{case}.csv"))).unwrap();
+        assert!(csv.lines().count() > 20, "{case}.csv has both series");
+        let png = std::fs::read(dir.join(format!("{case}.png"))).unwrap();
+        assert_eq!(&png[1..4], b"PNG", "{case}.png is a PNG");
+        assert!(png.len() > 10_000, "{case}.png has a drawn plot");
+    }
+    // An unknown case is an error naming the valid ones.
+    let bad = Command::new(env!("CARGO_BIN_EXE_sluice"))
+        .args(["validate", "nonsense", "--out"])
+        .arg(dir.join("bad"))
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .unwrap();
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("martin_moyce"));
+}
