@@ -1,7 +1,8 @@
-//! The `sluice` command line: `run`, `bench`, `validate`.
+//! The `sluice` command line: `run`, `bench`, `validate`, `study`.
 
 pub mod bench;
 pub mod run;
+pub mod study;
 pub mod validate;
 
 use clap::{Parser, Subcommand};
@@ -26,6 +27,8 @@ pub enum Command {
     Bench(bench::BenchArgs),
     /// Validation against experiments and exact solutions: report.md, CSVs and PNG plots.
     Validate(validate::ValidateArgs),
+    /// Error against wall time over the cross product of scene variations (Pareto front, orders).
+    Study(study::StudyArgs),
 }
 
 /// The scene a bare `sluice` runs.

@@ -1,7 +1,7 @@
 //! `sluice validate [CASE ...] [--quick] --out DIR`: runs validation cases and writes report.md,
 //! a CSV and a PNG per case.
 
-use crate::validation::cases::{CASES, run_case};
+use crate::validation::cases::{CASES, Setup, run_case};
 use crate::validation::report;
 use clap::Args;
 use std::path::PathBuf;
@@ -32,7 +32,12 @@ pub fn validate(args: &ValidateArgs) -> i32 {
             "validate: {id}{} …",
             if args.quick { " (quick)" } else { "" }
         );
-        match run_case(id, args.quick, &root) {
+        let setup = Setup {
+            quick: args.quick,
+            root: &root,
+            overrides: &[],
+        };
+        match run_case(id, &setup) {
             Ok(r) => {
                 for m in &r.metrics {
                     eprintln!(

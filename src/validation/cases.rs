@@ -17,8 +17,18 @@ use std::time::Instant;
 /// Case names, in report order.
 pub const CASES: [&str; 4] = ["martin_moyce", "buchner", "sod", "hydrostatic"];
 
-fn scene(root: &Path, file: &str, overrides: &[String]) -> Result<SceneSpec, String> {
-    load_scene(&root.join("scenes").join(file), overrides).map_err(|e| e.to_string())
+/// How a case is run: coarse or full resolution, the project root, and extra scene overrides
+/// (a study's `--vary` values; they win over the case's own resolution).
+#[derive(Clone, Copy)]
+pub struct Setup<'a> {
+    pub quick: bool,
+    pub root: &'a Path,
+    pub overrides: &'a [String],
+}
+
+fn scene(setup: &Setup, file: &str, own: &[String]) -> Result<SceneSpec, String> {
+    let all: Vec<String> = own.iter().chain(setup.overrides).cloned().collect();
+    load_scene(&setup.root.join("scenes").join(file), &all).map_err(|e| e.to_string())
 }
 
 /// Runs `scene` to `until`; the app and the wall time.
@@ -35,25 +45,33 @@ fn particles<const D: usize>(app: &App) -> usize {
     app.world().resource::<SphState<D>>().particles.len()
 }
 
-/// Runs the case `id`; `root` is the project directory (scenes/, tests/data/, assets/).
-pub fn run_case(id: &str, quick: bool, root: &Path) -> Result<CaseResult, String> {
+fn steps(app: &App) -> u64 {
+    app.world()
+        .resource::<crate::sim::SimClock>()
+        .advection_steps
+}
+
+/// Runs the case `id`; `setup.root` is the project directory (scenes/, tests/data/, assets/).
+pub fn run_case(id: &str, setup: &Setup) -> Result<CaseResult, String> {
     match id {
-        "martin_moyce" => martin_moyce(quick, root),
-        "buchner" => buchner(quick, root),
-        "sod" => sod(root),
-        "hydrostatic" => hydrostatic(quick, root),
+        "martin_moyce" => martin_moyce(setup),
+        "buchner" => buchner(setup),
+        "sod" => sod(setup),
+        "hydrostatic" => hydrostatic(setup),
         _ => Err(format!("unknown case `{id}`; cases: {}", CASES.join(", "))),
     }
 }
 
 /// Surge front of Martin & Moyce's n² = 2 column (a = 1 m) against their Table 2.
-fn martin_moyce(quick: bool, root: &Path) -> Result<CaseResult, String> {
+fn martin_moyce(setup: &Setup) -> Result<CaseResult, String> {
+    let (quick, root) = (setup.quick, setup.root);
     let dx = if quick { 0.025 } else { 0.0125 };
     let s = scene(
-        root,
+        setup,
         "bench/dambreak_val2d.ron",
         &[format!("particle_spacing={dx}")],
     )?;
+    let dx = s.particle_spacing;
     let a = 1.0f64;
     let t_scale = (2.0 * 9.81 / a).sqrt();
     let (mut app, wall) = run(s, Some(2.6 / t_scale))?;
@@ -109,17 +127,20 @@ fn martin_moyce(quick: bool, root: &Path) -> Result<CaseResult, String> {
         particles: particles::<2>(&app),
         dx,
         wall_s: wall,
+        steps: steps(&app),
     })
 }
 
 /// Far-wall pressure at z = 0.2H of the Zhang et al. (2017) dam break against Buchner (2002).
-fn buchner(quick: bool, root: &Path) -> Result<CaseResult, String> {
+fn buchner(setup: &Setup) -> Result<CaseResult, String> {
+    let (quick, root) = (setup.quick, setup.root);
     let dx = if quick { 0.015 } else { 0.006 };
     let s = scene(
-        root,
+        setup,
         "dam_break_2d.ron",
         &[format!("particle_spacing={dx}")],
     )?;
+    let dx = s.particle_spacing;
     let h = 0.6f64;
     let t_scale = (9.81 / h).sqrt();
     let p_scale = 1.0 / (1000.0 * 9.81 * h);
@@ -202,6 +223,7 @@ fn buchner(quick: bool, root: &Path) -> Result<CaseResult, String> {
         particles: particles::<2>(&app),
         dx,
         wall_s: wall,
+        steps: steps(&app),
     })
 }
 
@@ -213,8 +235,9 @@ fn exp_clone_sim(exp: &[(f64, f64)], sim: &[(f64, f64)]) -> Vec<(f64, f64)> {
 }
 
 /// Sod's shock tube at t = 0.2 against the exact Riemann solution.
-fn sod(root: &Path) -> Result<CaseResult, String> {
-    let s = scene(root, "sod_shock_tube_1d.ron", &[])?;
+fn sod(setup: &Setup) -> Result<CaseResult, String> {
+    let s = scene(setup, "sod_shock_tube_1d.ron", &[])?;
+    let dx = s.particle_spacing;
     let (app, wall) = run(s, None)?;
     let st = app.world().resource::<SphState<1>>();
     let exact = ExactRiemann::sod();
@@ -288,19 +311,22 @@ fn sod(root: &Path) -> Result<CaseResult, String> {
             },
         ],
         particles: p.len(),
-        dx: 0.0025,
+        dx,
         wall_s: wall,
+        steps: steps(&app),
     })
 }
 
 /// Still water: the pressure profile and the force on a side wall against ρ0·g·depth.
-fn hydrostatic(quick: bool, root: &Path) -> Result<CaseResult, String> {
+fn hydrostatic(setup: &Setup) -> Result<CaseResult, String> {
+    let quick = setup.quick;
     let dx = if quick { 0.02 } else { 0.01 };
     let s = scene(
-        root,
+        setup,
         "hydrostatic_2d.ron",
         &[format!("particle_spacing={dx}")],
     )?;
+    let dx = s.particle_spacing;
     let (app, wall) = run(s, None)?;
     let st = app.world().resource::<SphState<2>>();
     let (rho0, g, depth) = (1000.0f64, 9.81f64, 0.5f64);
@@ -363,5 +389,6 @@ fn hydrostatic(quick: bool, root: &Path) -> Result<CaseResult, String> {
         particles: particles::<2>(&app),
         dx,
         wall_s: wall,
+        steps: steps(&app),
     })
 }

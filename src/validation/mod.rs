@@ -4,6 +4,7 @@
 pub mod cases;
 pub mod plot;
 pub mod report;
+pub mod study;
 
 /// One measured number, the tolerance it is held to, and why that tolerance.
 #[derive(Clone, Debug)]
@@ -43,6 +44,7 @@ pub struct CaseResult {
     pub particles: usize,
     pub dx: f64,
     pub wall_s: f64,
+    pub steps: u64,
 }
 
 impl CaseResult {

@@ -8,7 +8,7 @@ use std::sync::Once;
 
 static FONT: Once = Once::new();
 
-fn register_font() {
+pub fn register_font() {
     FONT.call_once(|| {
         // DejaVu Sans (free licence, assets/fonts/DejaVuSans.LICENSE.txt).
         let _ = plotters::style::register_font(

@@ -1,0 +1,313 @@
+//! `sluice study`: the cross product of scene variations for one validation case, each run's
+//! error metric against its wall time, the Pareto front of that trade-off, and the observed
+//! convergence order of every resolution series.
+
+use super::cases::{Setup, run_case};
+use crate::output::files::write_atomic;
+use plotters::prelude::*;
+use std::fmt::Write;
+use std::path::Path;
+
+/// One run of the study.
+#[derive(Clone, Debug)]
+pub struct Run {
+    /// The `key=value` overrides of this run.
+    pub settings: Vec<String>,
+    pub error: f64,
+    pub wall_s: f64,
+    pub particles: usize,
+    pub steps: u64,
+    pub dx: f64,
+    pub pareto: bool,
+}
+
+/// Splits `v1,v2,...` at top-level commas (values may be JSON with commas inside).
+pub fn split_values(list: &str) -> Vec<String> {
+    let (mut out, mut cur, mut depth, mut quoted) = (vec![], String::new(), 0i32, false);
+    for ch in list.chars() {
+        match ch {
+            '"' => quoted = !quoted,
+            '{' | '[' if !quoted => depth += 1,
+            '}' | ']' if !quoted => depth -= 1,
+            ',' if depth == 0 && !quoted => {
+                out.push(std::mem::take(&mut cur));
+                continue;
+            }
+            _ => {}
+        }
+        cur.push(ch);
+    }
+    out.push(cur);
+    out.into_iter()
+        .map(|s| s.trim().to_owned())
+        .filter(|s| !s.is_empty())
+        .collect()
+}
+
+/// The cross product of `key=v1,v2` specifications as override lists.
+pub fn cross_product(varies: &[String]) -> Result<Vec<Vec<String>>, String> {
+    let mut runs = vec![vec![]];
+    for v in varies {
+        let (key, list) = v
+            .split_once('=')
+            .ok_or_else(|| format!("--vary {v}: expected key=v1,v2,..."))?;
+        let values = split_values(list);
+        if values.is_empty() {
+            return Err(format!("--vary {v}: no values"));
+        }
+        runs = runs
+            .into_iter()
+            .flat_map(|r: Vec<String>| {
+                values.iter().map(move |val| {
+                    let mut r = r.clone();
+                    r.push(format!("{}={val}", key.trim()));
+                    r
+                })
+            })
+            .collect();
+    }
+    Ok(runs)
+}
+
+/// Marks the runs no other run beats in both error and wall time.
+fn mark_pareto(runs: &mut [Run]) {
+    let snapshot: Vec<(f64, f64)> = runs.iter().map(|r| (r.wall_s, r.error.abs())).collect();
+    for (k, r) in runs.iter_mut().enumerate() {
+        let (w, e) = snapshot[k];
+        r.pareto = e.is_finite()
+            && !snapshot
+                .iter()
+                .enumerate()
+                .any(|(j, &(w2, e2))| j != k && w2 <= w && e2 <= e && (w2 < w || e2 < e));
+    }
+}
+
+/// Least-squares slope of log|error| against log dx over runs that differ only in dx.
+fn convergence_orders(runs: &[Run]) -> Vec<(String, f64, usize)> {
+    let mut groups: Vec<(String, Vec<(f64, f64)>)> = vec![];
+    for r in runs {
+        let key: Vec<&str> = r
+            .settings
+            .iter()
+            .filter(|s| !s.starts_with("particle_spacing="))
+            .map(|s| s.as_str())
+            .collect();
+        let key = if key.is_empty() {
+            "(baseline)".to_owned()
+        } else {
+            key.join(" ")
+        };
+        let point = (r.dx.ln(), r.error.abs().max(1e-300).ln());
+        match groups.iter_mut().find(|g| g.0 == key) {
+            Some(g) => g.1.push(point),
+            None => groups.push((key, vec![point])),
+        }
+    }
+    groups
+        .into_iter()
+        .filter(|g| g.1.len() >= 2)
+        .map(|(key, pts)| {
+            let n = pts.len() as f64;
+            let (mx, my) = (
+                pts.iter().map(|p| p.0).sum::<f64>() / n,
+                pts.iter().map(|p| p.1).sum::<f64>() / n,
+            );
+            let sxy: f64 = pts.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
+            let sxx: f64 = pts.iter().map(|p| (p.0 - mx).powi(2)).sum();
+            (key, if sxx > 0.0 { sxy / sxx } else { f64::NAN }, pts.len())
+        })
+        .collect()
+}
+
+/// Runs the study of `case` over `varies` and writes study.csv, study.md and study.png to `dir`.
+pub fn run_study(
+    case: &str,
+    varies: &[String],
+    quick: bool,
+    root: &Path,
+    dir: &Path,
+) -> Result<Vec<Run>, String> {
+    let combos = cross_product(varies)?;
+    let mut runs = vec![];
+    let mut metric_name = String::new();
+    for (k, settings) in combos.iter().enumerate() {
+        eprintln!("study {}/{}: {}", k + 1, combos.len(), settings.join(" "));
+        let setup = Setup {
+            quick,
+            root,
+            overrides: settings,
+        };
+        let r = run_case(case, &setup)?;
+        let m = r.metrics.first().ok_or("the case has no metric")?;
+        metric_name = m.name.clone();
+        eprintln!("  {} = {:.4}, {:.1} s wall", m.name, m.value, r.wall_s);
+        runs.push(Run {
+            settings: settings.clone(),
+            error: m.value.abs(),
+            wall_s: r.wall_s,
+            particles: r.particles,
+            steps: r.steps,
+            dx: r.dx,
+            pareto: false,
+        });
+    }
+    mark_pareto(&mut runs);
+    let orders = convergence_orders(&runs);
+    std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+    let mut csv = String::from("settings,dx,particles,steps,wall_s,error,pareto\n");
+    let mut md = format!(
+        "# Study: {case}\n\nError metric: {metric_name}. Wall time measured on this machine (one run at a time).\n\n| settings | dx | particles | steps | wall s | error | Pareto |\n|---|---|---|---|---|---|---|\n"
+    );
+    for r in &runs {
+        let _ = writeln!(
+            csv,
+            "\"{}\",{},{},{},{:.3},{:.6},{}",
+            r.settings.join(" ").replace('"', "'"),
+            r.dx,
+            r.particles,
+            r.steps,
+            r.wall_s,
+            r.error,
+            r.pareto
+        );
+        let _ = writeln!(
+            md,
+            "| `{}` | {} | {} | {} | {:.1} | {:.4} | {} |",
+            r.settings.join(" "),
+            r.dx,
+            r.particles,
+            r.steps,
+            r.wall_s,
+            r.error,
+            if r.pareto { "**yes**" } else { "" }
+        );
+    }
+    let _ = writeln!(
+        md,
+        "\nObserved convergence order (slope of log error against log dx):\n\n| series | order | runs |\n|---|---|---|"
+    );
+    for (key, order, n) in &orders {
+        let _ = writeln!(md, "| `{key}` | {order:.2} | {n} |");
+    }
+    let _ = writeln!(md, "\n![error against wall time](study.png)");
+    write_atomic(&dir.join("study.csv"), csv.as_bytes()).map_err(|e| e.to_string())?;
+    write_atomic(&dir.join("study.md"), md.as_bytes()).map_err(|e| e.to_string())?;
+    plot(&runs, case, &metric_name, &dir.join("study.png"))?;
+    Ok(runs)
+}
+
+fn plot(runs: &[Run], case: &str, metric: &str, path: &Path) -> Result<(), String> {
+    super::plot::register_font();
+    let pos: Vec<&Run> = runs
+        .iter()
+        .filter(|r| r.error > 0.0 && r.wall_s > 0.0)
+        .collect();
+    if pos.is_empty() {
+        return Err("no run with a positive error to plot".into());
+    }
+    let (w0, w1) = pos.iter().fold((f64::MAX, f64::MIN), |a, r| {
+        (a.0.min(r.wall_s), a.1.max(r.wall_s))
+    });
+    let (e0, e1) = pos.iter().fold((f64::MAX, f64::MIN), |a, r| {
+        (a.0.min(r.error), a.1.max(r.error))
+    });
+    let root = BitMapBackend::new(path, (900, 600)).into_drawing_area();
+    let e = |e: DrawingAreaErrorKind<_>| format!("plot {}: {e}", path.display());
+    root.fill(&WHITE).map_err(e)?;
+    let mut chart = ChartBuilder::on(&root)
+        .caption(format!("{case}: error against cost"), ("sans-serif", 22))
+        .margin(14)
+        .x_label_area_size(44)
+        .y_label_area_size(70)
+        .build_cartesian_2d(
+            (w0 / 1.5..w1 * 1.5).log_scale(),
+            (e0 / 1.5..e1 * 1.5).log_scale(),
+        )
+        .map_err(e)?;
+    chart
+        .configure_mesh()
+        .x_desc("wall time [s]")
+        .y_desc(metric)
+        .label_style(("sans-serif", 14))
+        .draw()
+        .map_err(e)?;
+    // One colour per series (runs that differ only in resolution), joined by dx.
+    let mut keys: Vec<String> = vec![];
+    for r in &pos {
+        let key: Vec<&str> = r
+            .settings
+            .iter()
+            .filter(|s| !s.starts_with("particle_spacing="))
+            .map(|s| s.as_str())
+            .collect();
+        let key = key.join(" ");
+        if !keys.contains(&key) {
+            keys.push(key);
+        }
+    }
+    for (k, key) in keys.iter().enumerate() {
+        let colour = Palette99::pick(k).to_rgba();
+        let mut pts: Vec<(f64, f64, f64)> = pos
+            .iter()
+            .filter(|r| {
+                r.settings
+                    .iter()
+                    .filter(|s| !s.starts_with("particle_spacing="))
+                    .map(|s| s.as_str())
+                    .collect::<Vec<_>>()
+                    .join(" ")
+                    == *key
+            })
+            .map(|r| (r.dx, r.wall_s, r.error))
+            .collect();
+        pts.sort_by(|a, b| b.0.total_cmp(&a.0));
+        let label = if key.is_empty() {
+            "baseline".to_owned()
+        } else {
+            key.clone()
+        };
+        chart
+            .draw_series(LineSeries::new(
+                pts.iter().map(|p| (p.1, p.2)),
+                colour.stroke_width(2),
+            ))
+            .map_err(e)?
+            .label(label)
+            .legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
+            });
+        chart
+            .draw_series(
+                pts.iter()
+                    .map(|p| Circle::new((p.1, p.2), 4, colour.filled())),
+            )
+            .map_err(e)?;
+    }
+    let mut front: Vec<(f64, f64)> = pos
+        .iter()
+        .filter(|r| r.pareto)
+        .map(|r| (r.wall_s, r.error))
+        .collect();
+    front.sort_by(|a, b| a.0.total_cmp(&b.0));
+    chart
+        .draw_series(
+            front
+                .iter()
+                .map(|p| Circle::new(*p, 9, BLACK.stroke_width(2))),
+        )
+        .map_err(e)?
+        .label("Pareto front")
+        .legend(|(x, y)| Circle::new((x + 10, y), 6, BLACK.stroke_width(2)));
+    chart
+        .draw_series(LineSeries::new(front, BLACK.stroke_width(1)))
+        .map_err(e)?;
+    chart
+        .configure_series_labels()
+        .label_font(("sans-serif", 13))
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .draw()
+        .map_err(e)?;
+    root.present().map_err(e)?;
+    Ok(())
+}
