@@ -52,15 +52,6 @@ impl Plugin for PanelPlugin {
     }
 }
 
-const EFFECTS: [Effect; 6] = [
-    Effect::Gravity,
-    Effect::Viscosity,
-    Effect::KernelCorrection,
-    Effect::DensityReinitialisation,
-    Effect::EnergyEquation,
-    Effect::ObstacleMotion,
-];
-
 #[allow(clippy::too_many_arguments)]
 fn panel(
     mut contexts: EguiContexts,
@@ -387,7 +378,7 @@ fn params_section(ui: &mut egui::Ui, frame: &Frame, send: &mut impl FnMut(Sandbo
 
 fn effects_section(ui: &mut egui::Ui, frame: &Frame, send: &mut impl FnMut(SandboxCommand)) {
     ui.label("Only the effects ticked here are in the schedule.");
-    for e in EFFECTS {
+    for e in Effect::ALL {
         let mut on = frame.effects.contains(&e);
         if ui.checkbox(&mut on, format!("{e:?}")).changed() {
             send(SandboxCommand::SetEffect(e, on));

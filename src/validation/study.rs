@@ -21,6 +21,19 @@ pub struct Run {
     pub pareto: bool,
 }
 
+impl Run {
+    /// The run's settings other than the resolution: runs with the same key form one series.
+    pub fn series_key(&self) -> String {
+        let key: Vec<&str> = self
+            .settings
+            .iter()
+            .filter(|s| !s.starts_with("particle_spacing="))
+            .map(|s| s.as_str())
+            .collect();
+        key.join(" ")
+    }
+}
+
 /// Splits `v1,v2,...` at top-level commas (values may be JSON with commas inside).
 pub fn split_values(list: &str) -> Vec<String> {
     let (mut out, mut cur, mut depth, mut quoted) = (vec![], String::new(), 0i32, false);
@@ -86,16 +99,9 @@ fn mark_pareto(runs: &mut [Run]) {
 fn convergence_orders(runs: &[Run]) -> Vec<(String, f64, usize)> {
     let mut groups: Vec<(String, Vec<(f64, f64)>)> = vec![];
     for r in runs {
-        let key: Vec<&str> = r
-            .settings
-            .iter()
-            .filter(|s| !s.starts_with("particle_spacing="))
-            .map(|s| s.as_str())
-            .collect();
-        let key = if key.is_empty() {
-            "(baseline)".to_owned()
-        } else {
-            key.join(" ")
+        let key = match r.series_key() {
+            k if k.is_empty() => "(baseline)".to_owned(),
+            k => k,
         };
         let point = (r.dx.ln(), r.error.abs().max(1e-300).ln());
         match groups.iter_mut().find(|g| g.0 == key) {
@@ -234,13 +240,7 @@ fn plot(runs: &[Run], case: &str, metric: &str, path: &Path) -> Result<(), Strin
     // One colour per series (runs that differ only in resolution), joined by dx.
     let mut keys: Vec<String> = vec![];
     for r in &pos {
-        let key: Vec<&str> = r
-            .settings
-            .iter()
-            .filter(|s| !s.starts_with("particle_spacing="))
-            .map(|s| s.as_str())
-            .collect();
-        let key = key.join(" ");
+        let key = r.series_key();
         if !keys.contains(&key) {
             keys.push(key);
         }
@@ -249,15 +249,7 @@ fn plot(runs: &[Run], case: &str, metric: &str, path: &Path) -> Result<(), Strin
         let colour = Palette99::pick(k).to_rgba();
         let mut pts: Vec<(f64, f64, f64)> = pos
             .iter()
-            .filter(|r| {
-                r.settings
-                    .iter()
-                    .filter(|s| !s.starts_with("particle_spacing="))
-                    .map(|s| s.as_str())
-                    .collect::<Vec<_>>()
-                    .join(" ")
-                    == *key
-            })
+            .filter(|r| r.series_key() == *key)
             .map(|r| (r.dx, r.wall_s, r.error))
             .collect();
         pts.sort_by(|a, b| b.0.total_cmp(&a.0));
