@@ -51,14 +51,19 @@ struct Outcome {
 /// The case's own check: a value measured during the run and whether it passes.
 type CaseCheck<const D: usize> = fn(&mut World, &mut f64, bool);
 
-fn run_case<const D: usize>(scene: SceneSpec, check_energy: bool, case: CaseCheck<D>) -> Outcome {
+fn run_case<const D: usize>(
+    scene: SceneSpec,
+    check_energy: bool,
+    overshoot: f64,
+    case: CaseCheck<D>,
+) -> Outcome {
     let d = derive(&scene);
     let gas = matches!(
         scene.fluid.eos,
         sluice::core::eos::EquationOfState::IdealGas { .. }
     );
     let mut out = Outcome {
-        density_bound: (d.reference_velocity / d.c0) as f64,
+        density_bound: overshoot * (d.reference_velocity / d.c0) as f64,
         ..Default::default()
     };
     let mut app = headless_app(scene.clone(), None);
@@ -142,15 +147,29 @@ fn hard_case<const D: usize>(
     case: CaseCheck<D>,
     classic_fails: &[Check],
 ) {
+    hard_case_with_overshoot::<D>(file, check_energy, classic_alpha, 1.0, case, classic_fails);
+}
+
+/// As `hard_case`, with the density bound raised to `overshoot`·U/c0 (a case that states why).
+fn hard_case_with_overshoot<const D: usize>(
+    file: &str,
+    check_energy: bool,
+    classic_alpha: f64,
+    overshoot: f64,
+    case: CaseCheck<D>,
+    classic_fails: &[Check],
+) {
     let riemann = run_case::<D>(
         common::scene(&format!("hard/{file}"), &[]),
         check_energy,
+        overshoot,
         case,
     );
     let classic_set = format!(r#"scheme={{"Classic":{{"alpha":{classic_alpha}}}}}"#);
     let classic = run_case::<D>(
         common::scene(&format!("hard/{file}"), &[&classic_set]),
         check_energy,
+        overshoot,
         case,
     );
     eprintln!("{file}\n  Riemann: {riemann:?}\n  Classic: {classic:?}");
@@ -219,16 +238,22 @@ fn obstacle_dam_break_to_3_s() {
 #[test]
 fn fast_jet_against_a_wall() {
     // The jet hits: the wall pressure exceeds the stagnation pressure ρ0·U²/2 = 200 kPa.
-    hard_case::<2>(
+    // The block slides 0.4 m on the floor and hits the wall at its full 20 m/s: the acoustic jump
+    // is exactly U/c0 = 10 %, and a discontinuous impact rings above it (the low-dissipation
+    // limiter damps a jump of 2U with η·2U = 120 m/s < c0, i.e. less than ρ0c0): measured 12.2 %,
+    // bound 1.3·U/c0. (Until the wall state mirrored only the normal velocity, a spurious floor drag
+    // slowed the block before impact and it compressed by 7.6 %.)
+    hard_case_with_overshoot::<2>(
         "fast_jet.ron",
         true,
         0.02,
+        1.3,
         |w, v, end| {
             if end {
                 *v = probe_max(w, "wall") - 2.0e5;
             }
         },
-        // Classic: the impact compresses it to 20 %; Riemann 7.6 %.
+        // Classic: the impact compresses it to 25 % (> 13 %); Riemann 12 %.
         &[Check::Density],
     );
 }
@@ -288,7 +313,9 @@ fn thin_plate_lets_nothing_through() {
             let beyond = 0.61 - fluid_extreme::<2>(w, 0, true);
             *v = if v.is_nan() { beyond } else { v.min(beyond) };
         },
-        &[],
+        // Classic: the impact compresses it by 12 % and water gets through the plate (a particle
+        // reaches the far wall); Riemann 3 %, nothing through.
+        &[Check::Density, Check::Case],
     );
 }
 
@@ -306,8 +333,9 @@ fn obstacle_moved_fast_through_still_water() {
                 *v = 0.008 - (st.solid_offsets[1][0] as f64 - 0.8).abs();
             }
         },
-        // Classic: 10.3 % ahead of the cylinder; Riemann 3.8 %.
-        &[Check::Density],
+        // Classic: 8.9 % ahead of the cylinder, within U/c0 since the wall state mirrors only the
+        // normal velocity (10.3 % before); Riemann 3.3 %.
+        &[],
     );
 }
 

@@ -120,8 +120,29 @@ fn bad_values_name_the_field_and_the_reason() {
             "exceeds the limit",
         ),
         (&["fluid_blocks=[]"], "fluid_blocks", "at least one"),
+        (
+            &[r#"periodic={"min":[0,0],"max":[1,1]}"#],
+            "periodic",
+            "no tank walls",
+        ),
+        (
+            &["tank=null", r#"periodic={"min":[0,0],"max":[0.1,1]}"#],
+            "periodic",
+            "shorter than 3 kernel supports",
+        ),
+        (
+            &["tank=null", r#"periodic={"min":[0,0],"max":[0.3,1]}"#],
+            "fluid_blocks[0]",
+            "outside the periodic box",
+        ),
+        (
+            &[r#"fluid_blocks.0.flow={"TaylorGreen":{"amplitude":1.0,"wavelength":0.0}}"#],
+            "fluid_blocks[0].flow.wavelength",
+            "positive",
+        ),
     ];
     assert!(cases.len() >= 10);
+    // (`periodic` cases: a periodic box excludes a tank, needs 3 supports per axis, holds the fluid.)
     for (overrides, field, why) in cases {
         let (f, reason) = invalid(GOOD, overrides);
         assert_eq!(&f, field, "{overrides:?}: {reason}");

@@ -1,5 +1,6 @@
 //! The `sluice` command line: `run`, `bench`, `validate`, `study`.
 
+pub mod accuracy;
 pub mod bench;
 pub mod run;
 pub mod study;
@@ -29,6 +30,8 @@ pub enum Command {
     Validate(validate::ValidateArgs),
     /// Error against wall time over the cross product of scene variations (Pareto front, orders).
     Study(study::StudyArgs),
+    /// Generate docs/accuracy.md: every validation case and the error-against-time studies.
+    Accuracy(accuracy::AccuracyArgs),
 }
 
 /// The scene a bare `sluice` runs.

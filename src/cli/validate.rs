@@ -8,7 +8,8 @@ use std::path::PathBuf;
 
 #[derive(Args, Debug, Clone)]
 pub struct ValidateArgs {
-    /// Cases to run (default: all): martin_moyce, buchner, sod, hydrostatic.
+    /// Cases to run (default: all): martin_moyce, buchner, lobovsky, spheric, sod, hydrostatic,
+    /// taylor_green, wall_noise.
     pub cases: Vec<String>,
     /// Coarse resolutions (what CI runs).
     #[arg(long)]

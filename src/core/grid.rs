@@ -7,6 +7,7 @@
 
 use super::kernel::Kernel;
 use super::particles::Particles;
+use super::periodic::PeriodicBox;
 use super::vector::Vect;
 use rayon::prelude::*;
 
@@ -30,6 +31,8 @@ pub struct CellGrid<const D: usize> {
     pub dims: [usize; D],
     /// `cell_start[c]..cell_start[c+1]` are the particles of cell `c`.
     pub cell_start: Vec<u32>,
+    /// The periodic box, whose wrapped axes' cells neighbour across the seam.
+    pub periodic: Option<PeriodicBox<D>>,
 }
 
 impl<const D: usize> Default for CellGrid<D> {
@@ -39,6 +42,7 @@ impl<const D: usize> Default for CellGrid<D> {
             cell_size: 1.0,
             dims: [1; D],
             cell_start: vec![0, 0],
+            periodic: None,
         }
     }
 }
@@ -63,8 +67,14 @@ impl<const D: usize> CellGrid<D> {
         idx
     }
 
-    /// Bins `pos` by counting sort; returns the order (new index → old index).
-    pub fn build(pos: &[Vect<D>], cell_size: f32) -> (Self, Vec<u32>) {
+    /// Bins `pos` by counting sort; returns the order (new index → old index). Along a periodic
+    /// axis the grid spans the box exactly (its last cell absorbs the remainder, so no cell is
+    /// smaller than `cell_size`) and needs at least 3 cells, so no cell is its own wrapped neighbour.
+    pub fn build(
+        pos: &[Vect<D>],
+        cell_size: f32,
+        periodic: Option<&PeriodicBox<D>>,
+    ) -> (Self, Vec<u32>) {
         let (mut lo, mut hi) = (Vect::splat(f32::MAX), Vect::splat(f32::MIN));
         for &p in pos {
             lo = lo.min_by_component(p);
@@ -78,11 +88,22 @@ impl<const D: usize> CellGrid<D> {
         for k in 0..D {
             dims[k] = (((hi[k] - lo[k]) / cell_size).floor() as usize + 1).max(1);
         }
+        if let Some(b) = periodic {
+            for k in (0..D).filter(|&k| b.wraps[k]) {
+                lo[k] = b.lo[k];
+                dims[k] = (b.len[k] / cell_size).floor() as usize;
+                assert!(
+                    dims[k] >= 3,
+                    "periodic axis {k} is shorter than 3 kernel supports (scene validation refuses this)"
+                );
+            }
+        }
         let mut grid = Self {
             origin: lo,
             cell_size,
             dims,
             cell_start: Vec::new(),
+            periodic: periodic.copied(),
         };
         let ncells: usize = dims.iter().product();
         let cell_of: Vec<u32> = pos
@@ -119,6 +140,7 @@ impl<const D: usize> CellGrid<D> {
     /// one run per row of 3 cells along x, i.e. 1, 3 or 9 runs in 1D, 2D, 3D.
     #[inline(always)]
     fn for_each_candidate_run(&self, c: [usize; D], mut f: impl FnMut(std::ops::Range<usize>)) {
+        let wraps = self.periodic.map(|b| b.wraps).unwrap_or([false; D]);
         // Offsets in the axes above x: 3^(D-1) combinations.
         let rows = 3usize.pow(D as u32 - 1);
         'rows: for row in 0..rows {
@@ -127,19 +149,36 @@ impl<const D: usize> CellGrid<D> {
             for k in 1..D {
                 let off = (code % 3) as isize - 1;
                 code /= 3;
-                let v = c[k] as isize + off;
-                if v < 0 || v >= self.dims[k] as isize {
-                    continue 'rows;
+                let n = self.dims[k] as isize;
+                let mut v = c[k] as isize + off;
+                if v < 0 || v >= n {
+                    if !wraps[k] {
+                        continue 'rows;
+                    }
+                    v = v.rem_euclid(n);
                 }
                 cc[k] = v as usize;
             }
-            let x0 = c[0].saturating_sub(1);
-            let x1 = (c[0] + 1).min(self.dims[0] - 1);
-            cc[0] = x0;
-            let a = self.cell_start[self.linear(&cc)] as usize;
-            cc[0] = x1;
-            let b = self.cell_start[self.linear(&cc) + 1] as usize;
-            f(a..b);
+            let last = self.dims[0] - 1;
+            let mut run = |x0: usize, x1: usize| {
+                cc[0] = x0;
+                let a = self.cell_start[self.linear(&cc)] as usize;
+                cc[0] = x1;
+                let b = self.cell_start[self.linear(&cc) + 1] as usize;
+                f(a..b);
+            };
+            // A row is contiguous in memory; across a periodic seam it splits in two.
+            match (wraps[0], c[0]) {
+                (true, 0) => {
+                    run(0, 1);
+                    run(last, last);
+                }
+                (true, x) if x == last => {
+                    run(0, 0);
+                    run(last - 1, last);
+                }
+                _ => run(c[0].saturating_sub(1), (c[0] + 1).min(last)),
+            }
         }
     }
 }
@@ -178,9 +217,16 @@ impl<const D: usize> NeighbourList<D> {
     }
 }
 
-/// Sorts `particles` into cell order; returns the grid.
-pub fn sort_by_cell<const D: usize>(particles: &mut Particles<D>, cell_size: f32) -> CellGrid<D> {
-    let (grid, order) = CellGrid::build(&particles.pos, cell_size);
+/// Sorts `particles` into cell order (after wrapping them into a periodic box); returns the grid.
+pub fn sort_by_cell<const D: usize>(
+    particles: &mut Particles<D>,
+    cell_size: f32,
+    periodic: Option<&PeriodicBox<D>>,
+) -> CellGrid<D> {
+    if let Some(b) = periodic {
+        particles.pos.par_iter_mut().for_each(|x| *x = b.wrap(*x));
+    }
+    let (grid, order) = CellGrid::build(&particles.pos, cell_size, periodic);
     particles.permute(&order);
     grid
 }
@@ -196,8 +242,9 @@ pub fn build_neighbours<const D: usize>(
     let support2 = kernel.support() * kernel.support();
     let pos = &particles.pos;
     // Candidate scan shared by the counting and the filling pass (generic, so it inlines).
+    // `PERIODIC` is a constant so that the closed-domain loop carries no image arithmetic.
     #[inline(always)]
-    fn scan<const D: usize>(
+    fn scan<const D: usize, const PERIODIC: bool>(
         pos: &[Vect<D>],
         grid: &CellGrid<D>,
         support2: f32,
@@ -205,12 +252,16 @@ pub fn build_neighbours<const D: usize>(
         mut f: impl FnMut(usize, Vect<D>, f32),
     ) {
         let pi = pos[i];
+        let image = grid.periodic;
         grid.for_each_candidate_run(grid.coords(pi), |run| {
             for j in run {
                 if j == i {
                     continue;
                 }
-                let d = pos[j] - pi;
+                let mut d = pos[j] - pi;
+                if PERIODIC && let Some(b) = &image {
+                    d = b.nearest_image(d);
+                }
                 let r2 = d.norm_squared();
                 // r2 > 0 drops exact duplicates, whose direction is undefined.
                 if r2 < support2 && r2 > 0.0 {
@@ -230,7 +281,7 @@ pub fn build_neighbours<const D: usize>(
             chunk.start.push(0);
             for i in c * CHUNK..((c + 1) * CHUNK).min(n) {
                 if particles.kind[i].is_fluid() {
-                    scan(pos, grid, support2, i, |j, d, r2| {
+                    let push = |j: usize, d: Vect<D>, r2: f32| {
                         let r = r2.sqrt();
                         chunk.pairs.push(Pair {
                             j: j as u32,
@@ -238,7 +289,12 @@ pub fn build_neighbours<const D: usize>(
                             dw: -kernel.derivative(r),
                             e: d / r,
                         });
-                    });
+                    };
+                    if grid.periodic.is_some() {
+                        scan::<D, true>(pos, grid, support2, i, push);
+                    } else {
+                        scan::<D, false>(pos, grid, support2, i, push);
+                    }
                 }
                 chunk.start.push(chunk.pairs.len() as u32);
             }
@@ -248,7 +304,8 @@ pub fn build_neighbours<const D: usize>(
 #[cfg(test)]
 mod tests {
     //! Contract: the grid finds exactly the pairs a brute-force O(N²) search finds, in 1D, 2D and
-    //! 3D, including particles placed exactly on cell borders.
+    //! 3D, including particles placed exactly on cell borders, and in periodic boxes (whose length
+    //! is not a multiple of the cell size) the pairs across the seam with their nearest image.
     use super::*;
     use crate::core::kernel::KernelKind;
     use crate::core::particles::Kind;
@@ -261,7 +318,7 @@ mod tests {
         ((*seed >> 33) as f32) / (1u64 << 31) as f32
     }
 
-    fn check<const D: usize>() {
+    fn check<const D: usize>(periodic: Option<PeriodicBox<D>>) {
         let h = 0.05;
         let kernel = Kernel::new(KernelKind::CubicSpline, D, h);
         let support = kernel.support();
@@ -283,15 +340,17 @@ mod tests {
             };
             p.push(kind, x, Vect::ZERO, 1.0, 0.0, 1.0, 0.0, 1.0);
         }
-        let grid = sort_by_cell(&mut p, support);
+        let grid = sort_by_cell(&mut p, support, periodic.as_ref());
+        let image = |d: Vect<D>| periodic.map(|b| b.nearest_image(d)).unwrap_or(d);
         let mut list = NeighbourList::default();
         build_neighbours(&p, &grid, &kernel, &mut list);
         let mut found = BTreeSet::new();
         for i in 0..p.len() {
             for pair in list.of(i) {
                 found.insert((p.id[i], p.id[pair.j as usize]));
-                let d = p.pos[pair.j as usize] - p.pos[i];
+                let d = image(p.pos[pair.j as usize] - p.pos[i]);
                 assert!((pair.r - d.norm()).abs() < 1e-6);
+                assert!((pair.e * pair.r - d).norm() < 1e-5);
             }
         }
         let mut brute = BTreeSet::new();
@@ -300,7 +359,7 @@ mod tests {
                 continue;
             }
             for j in 0..p.len() {
-                let r2 = (p.pos[j] - p.pos[i]).norm_squared();
+                let r2 = image(p.pos[j] - p.pos[i]).norm_squared();
                 if i != j && r2 < support * support && r2 > 0.0 {
                     brute.insert((p.id[i], p.id[j]));
                 }
@@ -319,8 +378,28 @@ mod tests {
 
     #[test]
     fn grid_matches_brute_force_in_1d_2d_3d() {
-        check::<1>();
-        check::<2>();
-        check::<3>();
+        check::<1>(None);
+        check::<2>(None);
+        check::<3>(None);
+    }
+
+    fn unit_box<const D: usize>(wraps: [bool; D]) -> Option<PeriodicBox<D>> {
+        // 1.0 is 10 cells of 0.1 exactly; 0.93 makes the last cell 0.13 wide.
+        let mut len = Vect::splat(1.0);
+        len[0] = 0.93;
+        Some(PeriodicBox {
+            lo: Vect::ZERO,
+            len,
+            wraps,
+        })
+    }
+
+    #[test]
+    fn periodic_grid_matches_brute_force_nearest_image() {
+        check::<1>(unit_box([true]));
+        check::<2>(unit_box([true, true]));
+        check::<2>(unit_box([true, false]));
+        check::<3>(unit_box([true, true, true]));
+        check::<3>(unit_box([false, true, false]));
     }
 }

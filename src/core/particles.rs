@@ -43,6 +43,9 @@ pub struct Particles<const D: usize> {
     pub acc_prior: Vec<Vect<D>>,
     /// Kernel gradient correction matrices B_i (identity when correction is off).
     pub correction: Vec<Mat<D>>,
+    /// Boundary particles: the unit normal of their solid's nearest face (its sign is irrelevant);
+    /// zero for fluid. The fluid–wall Riemann state mirrors only the velocity along it.
+    pub normal: Vec<Vect<D>>,
 }
 
 impl<const D: usize> Particles<D> {
@@ -81,6 +84,7 @@ impl<const D: usize> Particles<D> {
         self.de.push(0.0);
         self.acc_prior.push(Vect::ZERO);
         self.correction.push(Mat::IDENTITY);
+        self.normal.push(Vect::ZERO);
     }
 
     /// Reorders every array so that new index `k` holds old particle `order[k]`.
@@ -104,6 +108,7 @@ impl<const D: usize> Particles<D> {
         gather(&mut self.de, order);
         gather(&mut self.acc_prior, order);
         gather(&mut self.correction, order);
+        gather(&mut self.normal, order);
     }
 
     /// Volume m/ρ of particle `i`.

@@ -3,7 +3,7 @@
 //!
 //! Each fluid particle gathers over its own list, so the sums are deterministic and independent
 //! of the thread count. A boundary neighbour enters through its mirrored state:
-//! p_w = p_i + ρ_i·max(0, (g − a_w)·(r_w − r_i)), v_w = 2u_wall − v_i.
+//! p_w = p_i + ρ_i·max(0, (g − a_w)·(r_w − r_i)), v_w = v_i − 2((v_i − u_w)·n)n (n the wall normal).
 
 use super::grid::{NeighbourList, Pair};
 use super::particles::{Kind, Particles};
@@ -52,6 +52,7 @@ pub fn peers<const D: usize>(parts: &Particles<D>) -> Vec<Peer<D>> {
 #[inline(always)]
 fn solve_pair<const D: usize>(
     peers: &[Peer<D>],
+    normals: &[Vect<D>],
     scheme: &Scheme<D>,
     me: &Peer<D>,
     pair: &Pair<D>,
@@ -70,7 +71,18 @@ fn solve_pair<const D: usize>(
             WallPressure::Clamped => me.p.max(0.0) + me.rho * lift.max(0.0),
             WallPressure::Extrapolated => (me.p + me.rho * lift).max(0.0),
         };
-        (other.vel * 2.0 - me.vel, p_w, me.rho, me.c)
+        // Mirror the velocity relative to the wall across the wall's face: v_w = v_i − 2((v_i −
+        // u_w)·n)n. Only the normal part reverses; mirroring the tangential part too (v_w =
+        // 2u_w − v_i) would give every diagonal wall pair a velocity jump from flow *along* the
+        // wall, and the dissipation of that jump is a drag that slowed a dam break's front by
+        // 10 % at H/dx = 40. No-slip stays with the viscous term (src/core/viscosity.rs).
+        let n = normals[pair.j as usize];
+        let v_w = if n == Vect::ZERO {
+            other.vel * 2.0 - me.vel
+        } else {
+            me.vel - n * (2.0 * (me.vel - other.vel).dot(n))
+        };
+        (v_w, p_w, me.rho, me.c)
     };
     let left = SideState {
         rho: me.rho,
@@ -123,10 +135,11 @@ pub fn momentum_rates<const D: usize>(
     scheme: &Scheme<D>,
 ) -> u64 {
     let peers = peers(parts);
+    let normals = &parts.normal;
     gather(&mut parts.acc, &peers, list, Vect::ZERO, |_, me, pairs| {
         let mut force = Vect::ZERO;
         for pair in pairs {
-            let (star, _, vol_j) = solve_pair(&peers, scheme, me, pair);
+            let (star, _, vol_j) = solve_pair(&peers, normals, scheme, me, pair);
             force += pair.e * (pair.dw * vol_j * star.p_star);
         }
         force * (-2.0 / me.rho)
@@ -142,13 +155,16 @@ pub fn continuity_rates<const D: usize>(
 ) -> u64 {
     let peers = peers(parts);
     let Particles {
-        drho, correction, ..
+        drho,
+        correction,
+        normal: normals,
+        ..
     } = parts;
     gather(drho, &peers, list, 0.0, |i, me, pairs| {
         let b = correction[i];
         let mut div = 0.0;
         for pair in pairs {
-            let (_, rel, vol_j) = solve_pair(&peers, scheme, me, pair);
+            let (_, rel, vol_j) = solve_pair(&peers, normals, scheme, me, pair);
             div += vol_j * pair.dw * rel.dot(b.mul_vec(pair.e));
         }
         2.0 * me.rho * div
@@ -163,10 +179,11 @@ pub fn energy_rates<const D: usize>(
     scheme: &Scheme<D>,
 ) -> u64 {
     let peers = peers(parts);
+    let normals = &parts.normal;
     gather(&mut parts.de, &peers, list, 0.0, |_, me, pairs| {
         let mut sum = 0.0;
         for pair in pairs {
-            let (star, rel, vol_j) = solve_pair(&peers, scheme, me, pair);
+            let (star, rel, vol_j) = solve_pair(&peers, normals, scheme, me, pair);
             sum += vol_j * star.p_star * pair.dw * rel.dot(pair.e);
         }
         2.0 / me.rho * sum

@@ -2,6 +2,7 @@
 
 use super::eos::Eos;
 use super::kernel::Kernel;
+use super::periodic::PeriodicBox;
 use super::riemann::{PairScheme, RiemannOptions};
 use super::vector::Vect;
 
@@ -42,6 +43,8 @@ pub struct Scheme<const D: usize> {
     pub solids: Vec<SolidMotion<D>>,
     /// Kernel sum of a full lattice, dx^D Σ W (for density summation).
     pub lattice_sigma: f32,
+    /// The periodic box, when the scene's domain wraps around.
+    pub periodic: Option<PeriodicBox<D>>,
 }
 
 impl<const D: usize> Scheme<D> {

@@ -128,7 +128,7 @@ pub fn decode(bytes: Vec<u8>, path: &Path) -> Result<Checkpoint, String> {
             .ok_or("truncated checkpoint header")?,
     )
     .map_err(|e| format!("{}: bad checkpoint header: {e}", path.display()))?;
-    let scene = crate::scene::parse_scene(&header.scene, &path, &[]).map_err(|e| e.to_string())?;
+    let scene = crate::scene::parse_scene(&header.scene, path, &[]).map_err(|e| e.to_string())?;
     Ok(Checkpoint {
         scene,
         data: bytes[16 + len..].to_vec(),
@@ -163,6 +163,11 @@ impl Checkpoint {
             ));
         }
         let mut p = std::mem::take(&mut st.particles);
+        // Wall normals are geometry, not state: carried over by particle id.
+        let mut normal_of_id = vec![Vect::<D>::ZERO; n];
+        for (k, &id) in p.id.iter().enumerate() {
+            normal_of_id[id as usize] = p.normal[k];
+        }
         for i in 0..n {
             let mut vects = [Vect::<D>::ZERO; 4];
             for v in vects.iter_mut() {
@@ -192,6 +197,7 @@ impl Checkpoint {
                 Kind::Boundary(kind as u16)
             };
             p.id[i] = f().to_bits();
+            p.normal[i] = normal_of_id[p.id[i] as usize];
         }
         for (k, &id) in p.id.iter().enumerate() {
             st.slot_of_id[id as usize] = k as u32;

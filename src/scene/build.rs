@@ -4,6 +4,7 @@ use super::spec::*;
 use crate::core::eos::{Eos, EquationOfState};
 use crate::core::kernel::Kernel;
 use crate::core::particles::{Kind, Particles};
+use crate::core::periodic::PeriodicBox;
 use crate::core::scheme::{Cfl, Scheme, SolidMotion};
 use crate::core::summation::lattice_sigma;
 use crate::core::vector::Vect;
@@ -96,13 +97,57 @@ impl<const D: usize> SolidInfo<D> {
                     n[k] = shape.signed_distance(a) - shape.signed_distance(b);
                 }
                 let len = n.norm();
-                if !(len > 0.0) {
+                if len.is_nan() || len <= 0.0 {
                     return None;
                 }
-                n = n * (1.0 / len);
+                n *= 1.0 / len;
             }
         }
         Some((n, depth))
+    }
+
+    /// The unit normal of the solid's face nearest to `p` (a point in the solid's material, such as
+    /// one of its boundary particles); zero where there is none. Its sign is not meaningful: a
+    /// plate one particle thick has fluid on both sides.
+    pub fn surface_normal(&self, p: Vect<D>) -> Vect<D> {
+        let mut n = Vect::<D>::ZERO;
+        match &self.geometry {
+            SolidGeometry::Tank {
+                interior: SolidShape::Box { min, max },
+                ..
+            } => {
+                // Toward the nearest interior point: a face's normal, diagonal beyond a corner.
+                for k in 0..D {
+                    n[k] = p[k].clamp(min[k], max[k]) - p[k];
+                }
+            }
+            SolidGeometry::Tank { .. } => {}
+            SolidGeometry::Obstacle { shape } => {
+                // The signed distance's gradient; one-sided where the central difference cancels
+                // (the mid-plane of a plate, equidistant from both faces).
+                let eps = 1e-4f32;
+                let d0 = shape.signed_distance(p);
+                for k in 0..D {
+                    let (mut a, mut b) = (p, p);
+                    a[k] += eps;
+                    b[k] -= eps;
+                    n[k] = shape.signed_distance(a) - shape.signed_distance(b);
+                }
+                if n.norm() < 1e-3 * eps {
+                    for k in 0..D {
+                        let mut a = p;
+                        a[k] += eps;
+                        n[k] = shape.signed_distance(a) - d0;
+                    }
+                }
+            }
+        }
+        let len = n.norm();
+        if len > 0.0 {
+            n * (1.0 / len)
+        } else {
+            Vect::ZERO
+        }
     }
 }
 
@@ -245,6 +290,54 @@ pub fn scheme<const D: usize>(s: &SceneSpec, solids: &[SolidInfo<D>]) -> Scheme<
             })
             .collect(),
         lattice_sigma: lattice_sigma::<D>(&kernel, dr.dx),
+        periodic: periodic_box::<D>(s),
+    }
+}
+
+/// The scene's periodic box in core form.
+pub fn periodic_box<const D: usize>(s: &SceneSpec) -> Option<PeriodicBox<D>> {
+    let p = s.periodic.as_ref()?;
+    let (lo, hi): (Vect<D>, Vect<D>) = (vect(&p.min), vect(&p.max));
+    let mut wraps = [true; D];
+    if let Some(axes) = &p.axes {
+        for (w, a) in wraps.iter_mut().zip(axes) {
+            *w = *a;
+        }
+    }
+    Some(PeriodicBox {
+        lo,
+        len: hi - lo,
+        wraps,
+    })
+}
+
+/// Velocity and pressure of an initial flow at `x` (relative to the block's corner).
+fn initial_flow<const D: usize>(
+    flow: InitialFlow,
+    x: Vect<D>,
+    rho0: f32,
+) -> (Vect<D>, Option<f32>) {
+    match flow {
+        InitialFlow::TaylorGreen {
+            amplitude,
+            wavelength,
+            background_pressure,
+        } => {
+            let (u0, k) = (amplitude as f32, std::f32::consts::TAU / wavelength as f32);
+            let mut v = Vect::ZERO;
+            if D >= 2 {
+                let (sx, cx) = (k * x[0]).sin_cos();
+                let (sy, cy) = (k * x[1]).sin_cos();
+                v[0] = u0 * sx * cy;
+                v[1] = -u0 * cx * sy;
+            }
+            let p = if D >= 2 {
+                0.25 * rho0 * u0 * u0 * ((2.0 * k * x[0]).cos() + (2.0 * k * x[1]).cos())
+            } else {
+                0.0
+            };
+            (v, Some(background_pressure as f32 + p))
+        }
     }
 }
 
@@ -313,7 +406,13 @@ pub fn build_particles<const D: usize>(s: &SceneSpec) -> (Particles<D>, Vec<Soli
                     x[k] += jitter * (2.0 * unit_random(&mut seed) - 1.0);
                 }
             }
-            let (rho, p, e) = if eos.is_gas() {
+            let (v, flow_p) = match b.flow {
+                Some(flow) => initial_flow(flow, x - lo, rho0),
+                None => (v, None),
+            };
+            let (rho, p, e) = if let Some(p) = flow_p.filter(|_| !eos.is_gas()) {
+                (eos.density_for_pressure(p), p, 0.0)
+            } else if eos.is_gas() {
                 let rho = b.density.unwrap_or(1.0) as f32;
                 let p = b.pressure.unwrap_or(1.0) as f32;
                 (rho, p, eos.energy_for_state(rho, p))
@@ -417,6 +516,11 @@ pub fn build_particles<const D: usize>(s: &SceneSpec) -> (Particles<D>, Vec<Soli
             geometry: SolidGeometry::Obstacle { shape },
             velocity,
         });
+    }
+    for i in 0..parts.len() {
+        if let Kind::Boundary(o) = parts.kind[i] {
+            parts.normal[i] = solids[o as usize].surface_normal(parts.pos[i]);
+        }
     }
     (parts, solids)
 }

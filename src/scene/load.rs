@@ -91,9 +91,18 @@ pub fn apply_override(spec: &SceneSpec, assignment: &str) -> Result<SceneSpec, S
         .ok_or_else(|| err("expected key=value".into()))?;
     let mut tree = serde_json::to_value(spec).map_err(|e| err(e.to_string()))?;
     let mut node = &mut tree;
-    for seg in key.trim().split('.') {
+    let segments: Vec<&str> = key.trim().split('.').collect();
+    for (k, &seg) in segments.iter().enumerate() {
         node = match node {
+            // An optional field left out of the serialised scene (e.g. `periodic`) may be set:
+            // the scene's own parser then refuses names that are not fields.
             Value::Object(map) => {
+                if k + 1 == segments.len()
+                    && !map.contains_key(seg)
+                    && SceneSpec::optional_field(seg)
+                {
+                    map.insert(seg.to_owned(), Value::Null);
+                }
                 let keys: Vec<String> = map.keys().cloned().collect();
                 map.get_mut(seg).ok_or_else(|| {
                     err(format!(

@@ -39,6 +39,10 @@ pub struct SceneSpec {
     /// The tank: a box whose walls are boundary particles outside it.
     #[serde(default)]
     pub tank: Option<TankSpec>,
+    /// A periodic domain: particles leaving through a face of this box re-enter through the
+    /// opposite one (no tank; e.g. the Taylor–Green vortex).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub periodic: Option<PeriodicSpec>,
     /// Layers of dummy particles in walls and obstacles (default: enough to fill the kernel support).
     #[serde(default)]
     pub wall_layers: Option<usize>,
@@ -51,6 +55,14 @@ pub struct SceneSpec {
     pub end_time: f64,
     #[serde(default)]
     pub output: OutputSpec,
+}
+
+impl SceneSpec {
+    /// Whether `name` is a field that a scene may leave out and that serialisation then omits
+    /// (so an override can still set it), at any level of the scene.
+    pub fn optional_field(name: &str) -> bool {
+        matches!(name, "periodic" | "reference" | "jitter" | "flow" | "axes")
+    }
 }
 
 fn default_smoothing_ratio() -> f64 {
@@ -87,16 +99,20 @@ pub enum Effect {
     DensityReinitialisation,
     EnergyEquation,
     ObstacleMotion,
+    /// Shift interior particles toward uniform spacing once per advection step (for shear flows
+    /// such as the Taylor–Green vortex; see src/core/shifting.rs).
+    ParticleShifting,
 }
 
 impl Effect {
-    pub const ALL: [Effect; 6] = [
+    pub const ALL: [Effect; 7] = [
         Effect::Gravity,
         Effect::Viscosity,
         Effect::KernelCorrection,
         Effect::DensityReinitialisation,
         Effect::EnergyEquation,
         Effect::ObstacleMotion,
+        Effect::ParticleShifting,
     ];
 }
 
@@ -134,6 +150,31 @@ fn yes() -> bool {
     true
 }
 
+/// A box whose faces wrap around along the periodic axes.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PeriodicSpec {
+    pub min: Vec<f64>,
+    pub max: Vec<f64>,
+    /// Which axes wrap (default: all).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub axes: Option<Vec<bool>>,
+}
+
+/// An initial flow field that replaces a block's uniform velocity (and sets the pressure that
+/// balances it, so the start launches no acoustic waves).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub enum InitialFlow {
+    /// u = U sin(2πx/L) cos(2πy/L), v = −U cos(2πx/L) sin(2πy/L) (in the first two axes),
+    /// p = p_b + ρ0U²/4 (cos(4πx/L) + cos(4πy/L)); measured from the block's `min` corner.
+    TaylorGreen {
+        amplitude: f64,
+        wavelength: f64,
+        #[serde(default)]
+        background_pressure: f64,
+    },
+}
+
 /// A box of fluid on the particle lattice.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -153,6 +194,9 @@ pub struct FluidBlock {
     /// start; reproducible: the same scene gives the same positions).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub jitter: Option<f64>,
+    /// A flow field instead of the uniform `velocity`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub flow: Option<InitialFlow>,
 }
 
 /// A solid body in the fluid.

@@ -232,6 +232,39 @@ pub fn validate(s: &SceneSpec) -> Check {
     if let Some(t) = &s.tank {
         ordered_box("tank", &t.min, &t.max, d)?;
     }
+    if let Some(p) = &s.periodic {
+        ordered_box("periodic", &p.min, &p.max, d)?;
+        if s.tank.is_some() {
+            return Err(FieldError::new(
+                "periodic",
+                "a periodic domain has no tank walls: set `tank: None`",
+            ));
+        }
+        if let Some(axes) = &p.axes
+            && axes.len() != d
+        {
+            return Err(FieldError::new(
+                "periodic.axes",
+                format!("needs one flag per axis ({d}), got {}", axes.len()),
+            ));
+        }
+        // The cell grid needs 3 cells of one kernel support across a periodic axis, or a cell
+        // would neighbour itself through the seam.
+        let support = 2.0 * s.smoothing_ratio * dx;
+        for a in 0..d {
+            let wraps = p.axes.as_ref().is_none_or(|x| x[a]);
+            if wraps && p.max[a] - p.min[a] < 3.0 * support {
+                return Err(FieldError::new(
+                    "periodic",
+                    format!(
+                        "axis {a} is {:.4} m long, shorter than 3 kernel supports ({:.4} m)",
+                        p.max[a] - p.min[a],
+                        3.0 * support
+                    ),
+                ));
+            }
+        }
+    }
     for (k, o) in s.obstacles.iter().enumerate() {
         let f = format!("obstacles[{k}]");
         match &o.shape {
@@ -350,6 +383,38 @@ pub fn validate(s: &SceneSpec) -> Check {
             let tol = 1e-6 * dx;
             if (0..d).any(|a| b.min[a] < t.min[a] - tol || b.max[a] > t.max[a] + tol) {
                 return Err(FieldError::new(&f, "extends outside the tank"));
+            }
+        }
+        if let Some(p) = &s.periodic {
+            let tol = 1e-6 * dx;
+            if (0..d).any(|a| b.min[a] < p.min[a] - tol || b.max[a] > p.max[a] + tol) {
+                return Err(FieldError::new(&f, "extends outside the periodic box"));
+            }
+        }
+        if let Some(InitialFlow::TaylorGreen {
+            amplitude,
+            wavelength,
+            background_pressure,
+        }) = b.flow
+        {
+            if d < 2 {
+                return Err(FieldError::new(
+                    format!("{f}.flow"),
+                    "TaylorGreen is a 2D flow (the first two axes of a 2D or 3D scene)",
+                ));
+            }
+            if !amplitude.is_finite() || !background_pressure.is_finite() {
+                return Err(FieldError::new(
+                    format!("{f}.flow"),
+                    "amplitude and background_pressure must be finite",
+                ));
+            }
+            positive(&format!("{f}.flow.wavelength"), wavelength)?;
+            if gas {
+                return Err(FieldError::new(
+                    format!("{f}.flow"),
+                    "an initial flow field is for liquids (its pressure is set through ρ0)",
+                ));
             }
         }
         if gas {

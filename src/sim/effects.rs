@@ -4,9 +4,11 @@
 use super::plugin::{AcousticSchedule, AcousticSystems, DensitySystems, SphSystems};
 use super::state::*;
 use crate::core::correction::update_correction;
+use crate::core::integrate::max_speed;
 use crate::core::integrate::{add_body_force, update_pressure};
 use crate::core::particles::Kind;
 use crate::core::rates::energy_rates;
+use crate::core::shifting::shift_particles;
 use crate::core::summation::reinitialise_density;
 use crate::core::viscosity::viscous_acceleration;
 use crate::scene::{Effect, SceneSpec};
@@ -40,6 +42,10 @@ effect_plugin!(
 effect_plugin!(
     /// Internal-energy equation (ideal gases).
     EnergyEquationPlugin
+);
+effect_plugin!(
+    /// Particle shifting toward uniform spacing, once per advection step after the sub-steps.
+    ParticleShiftingPlugin
 );
 effect_plugin!(
     /// Prescribed motion of obstacles: their boundary particles carry the body's velocity.
@@ -100,6 +106,17 @@ impl<const D: usize> Plugin for ObstacleMotionPlugin<D> {
     }
 }
 
+impl<const D: usize> Plugin for ParticleShiftingPlugin<D> {
+    fn build(&self, app: &mut App) {
+        app.add_systems(
+            FixedUpdate,
+            shift_toward_uniform_spacing::<D>
+                .in_set(SphSystems::Integrate)
+                .after(super::stages::run_acoustic_substeps::<D>),
+        );
+    }
+}
+
 /// The systems an effect adds (function names), for tests and diagnostics that inspect a schedule.
 pub fn systems_of(effect: Effect) -> &'static [&'static str] {
     match effect {
@@ -109,6 +126,7 @@ pub fn systems_of(effect: Effect) -> &'static [&'static str] {
         Effect::DensityReinitialisation => &["density_reinitialisation"],
         Effect::EnergyEquation => &["energy_equation"],
         Effect::ObstacleMotion => &["prescribe_solid_velocities", "track_solid_offsets"],
+        Effect::ParticleShifting => &["shift_toward_uniform_spacing"],
     }
 }
 
@@ -142,6 +160,7 @@ impl<const D: usize> Plugin for EffectPlugins<D> {
                 }
                 Effect::EnergyEquation => app.add_plugins(EnergyEquationPlugin::<D>),
                 Effect::ObstacleMotion => app.add_plugins(ObstacleMotionPlugin::<D>),
+                Effect::ParticleShifting => app.add_plugins(ParticleShiftingPlugin::<D>),
             };
         }
     }
@@ -190,6 +209,26 @@ fn density_reinitialisation<const D: usize>(
 fn energy_equation<const D: usize>(mut st: ResMut<SphState<D>>, mut work: ResMut<WorkCounters>) {
     let st = &mut *st;
     work.energy_pairs += energy_rates(&mut st.particles, &st.neighbours, &st.scheme);
+}
+
+fn shift_toward_uniform_spacing<const D: usize>(
+    mut st: ResMut<SphState<D>>,
+    clock: Res<SimClock>,
+    mut timers: ResMut<StageTimers>,
+    mut work: ResMut<WorkCounters>,
+) {
+    let t0 = Instant::now();
+    let st = &mut *st;
+    let speed = max_speed(&st.particles).max(st.scheme.reference_velocity);
+    work.shifting_pairs += shift_particles(
+        &mut st.particles,
+        &st.neighbours,
+        &st.scheme,
+        st.dx,
+        speed,
+        clock.dt_advection as f32,
+    );
+    timers.add(Stage::Integrate, t0);
 }
 
 /// Copies each solid's prescribed velocity onto its boundary particles (and into the scheme).

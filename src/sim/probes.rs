@@ -3,6 +3,7 @@
 use super::state::*;
 use crate::core::grid::CellGrid;
 use crate::core::particles::Particles;
+use crate::core::periodic::displacement;
 use crate::core::scheme::Scheme;
 use crate::core::vector::Vect;
 use crate::geometry::SolidShape;
@@ -57,7 +58,7 @@ fn for_fluid_near<const D: usize>(
     let support = scheme.kernel.support();
     grid.for_each_near(x, |j| {
         if parts.kind[j].is_fluid() {
-            let r = (parts.pos[j] - x).norm();
+            let r = displacement(scheme.periodic.as_ref(), x, parts.pos[j]).norm();
             if r < support {
                 f(j, parts.volume(j) * scheme.kernel.value(r));
             }

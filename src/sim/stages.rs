@@ -34,7 +34,7 @@ pub fn new_state<const D: usize>(scene: &SceneSpec) -> SphState<D> {
 /// Sort, refresh `slot_of_id`, rebuild neighbour lists.
 fn rebuild_lists<const D: usize>(st: &mut SphState<D>) {
     let support = st.scheme.kernel.support();
-    st.grid = sort_by_cell(&mut st.particles, support);
+    st.grid = sort_by_cell(&mut st.particles, support, st.scheme.periodic.as_ref());
     for (k, &id) in st.particles.id.iter().enumerate() {
         st.slot_of_id[id as usize] = k as u32;
     }

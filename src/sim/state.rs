@@ -124,6 +124,7 @@ pub struct WorkCounters {
     pub correction_pairs: u64,
     pub reinitialisation_pairs: u64,
     pub energy_pairs: u64,
+    pub shifting_pairs: u64,
 }
 
 impl WorkCounters {
@@ -133,6 +134,7 @@ impl WorkCounters {
             + self.viscous_pairs
             + self.correction_pairs
             + self.reinitialisation_pairs
+            + self.shifting_pairs
             + self.energy_pairs
     }
 }

@@ -1,6 +1,7 @@
 //! `sluice validate`: runs validation cases, compares each with its reference (experiment or exact
 //! solution) and reports metrics with their tolerances, CSVs of both series and PNG plots.
 
+pub mod accuracy;
 pub mod cases;
 pub mod plot;
 pub mod report;
@@ -29,6 +30,34 @@ pub struct Curve {
     pub points: Vec<(f64, f64)>,
     /// Reference data are drawn as markers, simulations as lines.
     pub markers: bool,
+    /// The sub-plot this curve belongs to (cases with several gauges draw one panel per gauge);
+    /// empty for a single-panel case.
+    pub panel: String,
+}
+
+impl Curve {
+    /// A simulated series (drawn as a line).
+    pub fn simulated(label: impl Into<String>, points: Vec<(f64, f64)>) -> Self {
+        Self {
+            label: label.into(),
+            points,
+            markers: false,
+            panel: String::new(),
+        }
+    }
+
+    /// A reference series (drawn as markers).
+    pub fn reference(label: impl Into<String>, points: Vec<(f64, f64)>) -> Self {
+        Self {
+            markers: true,
+            ..Self::simulated(label, points)
+        }
+    }
+
+    pub fn in_panel(mut self, panel: impl Into<String>) -> Self {
+        self.panel = panel.into();
+        self
+    }
 }
 
 /// The outcome of one case.

@@ -1,7 +1,7 @@
 //! PNG plots of a case: simulation lines over reference markers, with a bundled font so no
 //! system fonts are needed.
 
-use super::CaseResult;
+use super::{CaseResult, Curve};
 use plotters::prelude::*;
 use std::path::Path;
 use std::sync::Once;
@@ -26,11 +26,45 @@ const COLOURS: [RGBColor; 4] = [
     RGBColor(148, 103, 189),
 ];
 
-/// Writes `case`'s curves to a PNG at `path`.
+/// Writes `case`'s curves to a PNG at `path`: one chart, or a grid of charts (two columns) when
+/// the curves name panels.
 pub fn write_png(case: &CaseResult, path: &Path) -> Result<(), String> {
     register_font();
-    let (mut x0, mut x1, mut y0, mut y1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
+    let mut panels: Vec<&str> = vec![];
     for c in &case.curves {
+        if !panels.contains(&c.panel.as_str()) {
+            panels.push(&c.panel);
+        }
+    }
+    let e = |e: DrawingAreaErrorKind<_>| format!("plot {}: {e}", path.display());
+    if panels.len() <= 1 {
+        let root = BitMapBackend::new(path, (900, 560)).into_drawing_area();
+        root.fill(&WHITE).map_err(e)?;
+        let curves: Vec<&Curve> = case.curves.iter().collect();
+        draw_chart(&root, &case.title, case, &curves, 22).map_err(e)?;
+        return root.present().map_err(e);
+    }
+    let rows = panels.len().div_ceil(2);
+    let root = BitMapBackend::new(path, (1100, 60 + 300 * rows as u32)).into_drawing_area();
+    root.fill(&WHITE).map_err(e)?;
+    let body = root.titled(&case.title, ("sans-serif", 24)).map_err(e)?;
+    for (area, panel) in body.split_evenly((rows, 2)).iter().zip(&panels) {
+        let curves: Vec<&Curve> = case.curves.iter().filter(|c| c.panel == *panel).collect();
+        draw_chart(area, panel, case, &curves, 17).map_err(e)?;
+    }
+    root.present().map_err(e)
+}
+
+/// One chart of `curves` on `area`: simulations as lines, references as markers, with a legend.
+fn draw_chart<DB: DrawingBackend>(
+    area: &DrawingArea<DB, plotters::coord::Shift>,
+    title: &str,
+    case: &CaseResult,
+    curves: &[&Curve],
+    font: u32,
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    let (mut x0, mut x1, mut y0, mut y1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
+    for c in curves {
         for &(x, y) in &c.points {
             if x.is_finite() && y.is_finite() {
                 x0 = x0.min(x);
@@ -41,27 +75,22 @@ pub fn write_png(case: &CaseResult, path: &Path) -> Result<(), String> {
         }
     }
     if x0 > x1 {
-        return Err("nothing to plot".into());
+        (x0, x1, y0, y1) = (0.0, 1.0, 0.0, 1.0);
     }
     let pad = 0.05 * (y1 - y0).max(1e-9);
-    let root = BitMapBackend::new(path, (900, 560)).into_drawing_area();
-    let e = |e: DrawingAreaErrorKind<_>| format!("plot {}: {e}", path.display());
-    root.fill(&WHITE).map_err(e)?;
-    let mut chart = ChartBuilder::on(&root)
-        .caption(&case.title, ("sans-serif", 22))
-        .margin(14)
-        .x_label_area_size(44)
-        .y_label_area_size(64)
-        .build_cartesian_2d(x0..x1, (y0 - pad)..(y1 + pad))
-        .map_err(e)?;
+    let mut chart = ChartBuilder::on(area)
+        .caption(title, ("sans-serif", font))
+        .margin(12)
+        .x_label_area_size(40)
+        .y_label_area_size(60)
+        .build_cartesian_2d(x0..x1.max(x0 + 1e-9), (y0 - pad)..(y1 + pad))?;
     chart
         .configure_mesh()
         .x_desc(case.x_label.as_str())
         .y_desc(case.y_label.as_str())
-        .label_style(("sans-serif", 15))
-        .draw()
-        .map_err(e)?;
-    for (k, c) in case.curves.iter().enumerate() {
+        .label_style(("sans-serif", 14))
+        .draw()?;
+    for (k, c) in curves.iter().enumerate() {
         let colour = COLOURS[k % COLOURS.len()];
         let pts = c
             .points
@@ -70,25 +99,20 @@ pub fn write_png(case: &CaseResult, path: &Path) -> Result<(), String> {
             .filter(|p| p.0.is_finite() && p.1.is_finite());
         if c.markers {
             chart
-                .draw_series(pts.map(|p| Circle::new(p, 3, colour.filled())))
-                .map_err(e)?
+                .draw_series(pts.map(|p| Circle::new(p, 2, colour.filled())))?
                 .label(c.label.as_str())
                 .legend(move |(x, y)| Circle::new((x + 10, y), 3, colour.filled()));
         } else {
             chart
-                .draw_series(LineSeries::new(pts, colour.stroke_width(2)))
-                .map_err(e)?
+                .draw_series(LineSeries::new(pts, colour.stroke_width(2)))?
                 .label(c.label.as_str())
                 .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], colour));
         }
     }
     chart
         .configure_series_labels()
-        .label_font(("sans-serif", 15))
+        .label_font(("sans-serif", 14))
         .background_style(WHITE.mix(0.8))
         .border_style(BLACK)
         .draw()
-        .map_err(e)?;
-    root.present().map_err(e)?;
-    Ok(())
 }

@@ -2,7 +2,7 @@
 //! error metric against its wall time, the Pareto front of that trade-off, and the observed
 //! convergence order of every resolution series.
 
-use super::cases::{Setup, run_case};
+use super::cases::{SIMULATION_FAILED, Setup, run_case};
 use crate::output::files::write_atomic;
 use plotters::prelude::*;
 use std::fmt::Write;
@@ -19,6 +19,8 @@ pub struct Run {
     pub steps: u64,
     pub dx: f64,
     pub pareto: bool,
+    /// Why the run stopped, when it failed (its error is then infinite).
+    pub failure: Option<String>,
 }
 
 impl Run {
@@ -57,7 +59,11 @@ pub fn split_values(list: &str) -> Vec<String> {
         .collect()
 }
 
-/// The cross product of `key=v1,v2` specifications as override lists.
+/// The cross product of `key=v1,v2` specifications as override lists. The key `with` takes
+/// bundles: each value is one or more `key=value` assignments joined by `&`, for settings that
+/// only make sense together (`with=scheme="Riemann"&riemann.dissipation="Full",scheme=...`).
+pub const BUNDLE_KEY: &str = "with";
+
 pub fn cross_product(varies: &[String]) -> Result<Vec<Vec<String>>, String> {
     let mut runs = vec![vec![]];
     for v in varies {
@@ -73,7 +79,11 @@ pub fn cross_product(varies: &[String]) -> Result<Vec<Vec<String>>, String> {
             .flat_map(|r: Vec<String>| {
                 values.iter().map(move |val| {
                     let mut r = r.clone();
-                    r.push(format!("{}={val}", key.trim()));
+                    if key.trim() == BUNDLE_KEY {
+                        r.extend(val.split('&').map(|a| a.trim().to_owned()));
+                    } else {
+                        r.push(format!("{}={val}", key.trim()));
+                    }
                     r
                 })
             })
@@ -95,10 +105,11 @@ fn mark_pareto(runs: &mut [Run]) {
     }
 }
 
-/// Least-squares slope of log|error| against log dx over runs that differ only in dx.
-fn convergence_orders(runs: &[Run]) -> Vec<(String, f64, usize)> {
+/// Least-squares slope of log|error| against log dx over runs that differ only in dx (failed
+/// runs left out).
+pub fn convergence_orders(runs: &[Run]) -> Vec<(String, f64, usize)> {
     let mut groups: Vec<(String, Vec<(f64, f64)>)> = vec![];
-    for r in runs {
+    for r in runs.iter().filter(|r| r.failure.is_none()) {
         let key = match r.series_key() {
             k if k.is_empty() => "(baseline)".to_owned(),
             k => k,
@@ -126,9 +137,11 @@ fn convergence_orders(runs: &[Run]) -> Vec<(String, f64, usize)> {
 }
 
 /// Runs the study of `case` over `varies` and writes study.csv, study.md and study.png to `dir`.
+/// The error is the case's metric whose name contains `metric` (its first metric if `None`).
 pub fn run_study(
     case: &str,
     varies: &[String],
+    metric: Option<&str>,
     quick: bool,
     root: &Path,
     dir: &Path,
@@ -143,8 +156,40 @@ pub fn run_study(
             root,
             overrides: settings,
         };
-        let r = run_case(case, &setup)?;
-        let m = r.metrics.first().ok_or("the case has no metric")?;
+        let r = match run_case(case, &setup) {
+            Ok(r) => r,
+            Err(e) if e.starts_with(SIMULATION_FAILED) => {
+                // A blown-up run is a result of the study (e.g. a scheme that is unstable at this
+                // resolution), not a reason to lose the others.
+                eprintln!("  failed: {e}");
+                runs.push(Run {
+                    settings: settings.clone(),
+                    error: f64::INFINITY,
+                    wall_s: f64::NAN,
+                    particles: 0,
+                    steps: 0,
+                    dx: f64::NAN,
+                    pareto: false,
+                    failure: Some(e),
+                });
+                continue;
+            }
+            Err(e) => return Err(e),
+        };
+        let m = match metric {
+            None => r.metrics.first().ok_or("the case has no metric")?,
+            Some(name) => r
+                .metrics
+                .iter()
+                .find(|m| m.name.contains(name))
+                .ok_or_else(|| {
+                    let names: Vec<&str> = r.metrics.iter().map(|m| m.name.as_str()).collect();
+                    format!(
+                        "{case} has no metric containing `{name}`; its metrics: {}",
+                        names.join("; ")
+                    )
+                })?,
+        };
         metric_name = m.name.clone();
         eprintln!("  {} = {:.4}, {:.1} s wall", m.name, m.value, r.wall_s);
         runs.push(Run {
@@ -155,6 +200,7 @@ pub fn run_study(
             steps: r.steps,
             dx: r.dx,
             pareto: false,
+            failure: None,
         });
     }
     mark_pareto(&mut runs);
@@ -176,15 +222,19 @@ pub fn run_study(
             r.error,
             r.pareto
         );
+        let error = match &r.failure {
+            Some(f) => format!("failed: {}", f.chars().take(120).collect::<String>()),
+            None => format!("{:.4}", r.error),
+        };
         let _ = writeln!(
             md,
-            "| `{}` | {} | {} | {} | {:.1} | {:.4} | {} |",
+            "| `{}` | {} | {} | {} | {:.1} | {} | {} |",
             r.settings.join(" "),
             r.dx,
             r.particles,
             r.steps,
             r.wall_s,
-            r.error,
+            error,
             if r.pareto { "**yes**" } else { "" }
         );
     }
@@ -206,7 +256,7 @@ fn plot(runs: &[Run], case: &str, metric: &str, path: &Path) -> Result<(), Strin
     super::plot::register_font();
     let pos: Vec<&Run> = runs
         .iter()
-        .filter(|r| r.error > 0.0 && r.wall_s > 0.0)
+        .filter(|r| r.error > 0.0 && r.error.is_finite() && r.wall_s > 0.0)
         .collect();
     if pos.is_empty() {
         return Err("no run with a positive error to plot".into());
@@ -302,4 +352,31 @@ fn plot(runs: &[Run], case: &str, metric: &str, path: &Path) -> Result<(), Strin
         .map_err(e)?;
     root.present().map_err(e)?;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    //! Contract: `--vary` values split at top-level commas only (JSON values keep theirs), the
+    //! cross product has one run per combination, and a `with=` bundle sets all its assignments.
+    use super::*;
+
+    #[test]
+    fn cross_product_with_bundles() {
+        let runs = cross_product(&[
+            "particle_spacing=0.1,0.05".into(),
+            r#"with=scheme={"Classic":{"alpha":0.02}},scheme="Riemann"&riemann.dissipation="Full""#
+                .into(),
+        ])
+        .unwrap();
+        assert_eq!(runs.len(), 4);
+        assert_eq!(
+            runs[1],
+            vec![
+                "particle_spacing=0.1".to_owned(),
+                r#"scheme="Riemann""#.to_owned(),
+                r#"riemann.dissipation="Full""#.to_owned()
+            ]
+        );
+        assert_eq!(runs[2][1], r#"scheme={"Classic":{"alpha":0.02}}"#);
+    }
 }

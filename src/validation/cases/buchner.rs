@@ -1,0 +1,78 @@
+//! Case 2: far-wall pressure of the Zhang et al. (2017) dam break against Buchner (2002).
+
+use super::series::*;
+use super::*;
+use crate::sim::probes::scaled_series;
+
+/// Far-wall pressure at z = 0.2H of the Zhang et al. (2017) dam break against Buchner (2002).
+pub(super) fn buchner(setup: &Setup) -> Result<CaseResult, String> {
+    let (quick, root) = (setup.quick, setup.root);
+    let dx = if quick { 0.015 } else { 0.006 };
+    let s = scene(
+        setup,
+        "dam_break_2d.ron",
+        &[format!("particle_spacing={dx}")],
+    )?;
+    let dx = s.particle_spacing;
+    let h = 0.6f64;
+    let t_scale = (9.81 / h).sqrt();
+    let p_scale = 1.0 / (1000.0 * 9.81 * h);
+    let (mut app, wall) = run(s, Some(7.0 / t_scale))?;
+    let sim = scaled_series(app.world_mut(), "far_wall_0.2H", t_scale, p_scale)
+        .ok_or("no far_wall_0.2H probe")?;
+    let exp = reference_series(&root.join("assets/reference/buchner2002_far_wall.csv"), 1)?;
+    // Arrival: first time p/(ρgH) exceeds 0.2.
+    let (ta_sim, ta_exp) = (first_above(&sim, 0.2), first_above(&exp, 0.2));
+    // RMS difference over the first impact and run-up, of the load: the simulated signal averaged
+    // over ΔT = 0.2 (50 ms), which removes the acoustic ringing (reported on its own below).
+    let rms = rms_difference(&moving_average(&sim, 0.2), &exp, 2.5..=6.0);
+    let noise = high_frequency_rms(&sim, 2.5..=6.0, 0.2);
+    let mean_difference = mean_difference(&sim, &exp, 3.0..=5.5);
+    Ok(CaseResult {
+        id: "buchner",
+        title: "Far-wall pressure at z = 0.2H, 2D dam break (H = 0.6 m)".into(),
+        reference: "Buchner (2002), digitised by PySPH (assets/reference/buchner2002_far_wall.csv)"
+            .into(),
+        x_label: "T = t·√(g/H)".into(),
+        y_label: "p/(ρgH)".into(),
+        curves: vec![
+            Curve::simulated(format!("Sluice, H/dx = {:.0}", h / dx), sim),
+            Curve::reference("Buchner (2002)", exp),
+        ],
+        metrics: vec![
+            Metric {
+                name: "arrival time error (first p/(ρgH) > 0.2)".into(),
+                value: ta_sim - ta_exp,
+                tolerance: 0.2,
+                unit: "",
+                reason: "the experiment's sensor sits higher (0.267H vs 0.2H: wetted ~0.05 later) and its gate lifts in finite time; a coarse front lags by ~0.1",
+            },
+            Metric {
+                name: "RMS of load difference (sim averaged over ΔT = 0.2), 2.5 ≤ T ≤ 6".into(),
+                value: rms,
+                tolerance: if quick { 0.25 } else { 0.2 },
+                unit: "",
+                reason: "the sensor is at 0.267H in the experiment, 0.2H here (as in the SPH literature); the impact's rise to 0.7 ρgH takes ~0.2 in T, so a shift of 0.1 costs ~0.15, and at H/dx = 40 the front arrives ~0.1 later than at 100",
+            },
+            Metric {
+                name: "pressure noise: RMS of p/(ρgH) minus its ΔT = 0.2 average, 2.5 ≤ T ≤ 6"
+                    .into(),
+                value: noise,
+                tolerance: 0.25,
+                unit: "",
+                reason: "acoustic ringing of weakly compressible water (c0 = 10 U): the experiment's own scatter about its load is ~0.05; held below the load's half-amplitude so that a noisier change fails",
+            },
+            Metric {
+                name: "mean p/(ρgH) difference, 3 ≤ T ≤ 5.5".into(),
+                value: mean_difference,
+                tolerance: 0.1,
+                unit: "",
+                reason: "the quasi-static run-up load: hydrostatics of the water against the wall, insensitive to the impact's timing",
+            },
+        ],
+        particles: particles::<2>(&app),
+        dx,
+        wall_s: wall,
+        steps: steps(&app),
+    })
+}

@@ -1,0 +1,120 @@
+//! Case 3: the H = 0.3 m dam break of Lobovský et al. (2014): downstream-wall pressures at
+//! sensors 1–4 and water levels H1–H4.
+
+use super::series::*;
+use super::*;
+use crate::sim::probes::scaled_series;
+
+const SENSORS: [(&str, &str); 4] = [
+    ("sensor1", "sensor 1, z = 3 mm"),
+    ("sensor2", "sensor 2, z = 15 mm"),
+    ("sensor3", "sensor 3, z = 30 mm"),
+    ("sensor4", "sensor 4, z = 80 mm"),
+];
+const GAUGES: [(&str, &str); 4] = [
+    ("H1", "H1, x = 0.300 m"),
+    ("H2", "H2, x = 0.865 m"),
+    ("H3", "H3, x = 1.114 m"),
+    ("H4", "H4, x = 1.3625 m"),
+];
+
+pub(super) fn lobovsky(setup: &Setup) -> Result<CaseResult, String> {
+    let dx = if setup.quick { 0.01 } else { 0.004 };
+    let s = scene(
+        setup,
+        "lobovsky_2d.ron",
+        &[format!("particle_spacing={dx}")],
+    )?;
+    let dx = s.particle_spacing;
+    let h = 0.3f64;
+    let t_scale = (9.81 / h).sqrt();
+    let p_scale = 1.0 / (1000.0 * 9.81 * h);
+    let (mut app, wall) = run(s, Some(7.0 / t_scale))?;
+    let pressure_file = setup
+        .root
+        .join("assets/reference/lobovsky2014_h300_pressure.csv");
+    let level_file = setup
+        .root
+        .join("assets/reference/lobovsky2014_h300_water_levels.csv");
+    let label = format!("Sluice, H/dx = {:.0}", h / dx);
+    let (mut curves, mut metrics) = (vec![], vec![]);
+    for (k, (probe, title)) in SENSORS.iter().enumerate() {
+        let sim = scaled_series(app.world_mut(), probe, t_scale, p_scale)
+            .ok_or(format!("no {probe} probe"))?;
+        let exp = reference_series(&pressure_file, k + 1)?;
+        if k == 0 {
+            metrics.push(Metric {
+                name: "sensor 1 impact time error (first p/(ρgH) > 0.5)".into(),
+                value: first_above(&sim, 0.5) - first_above(&exp, 0.5),
+                tolerance: if setup.quick { 0.3 } else { 0.15 },
+                unit: "",
+                reason: "a coarse front is a few particles thick and lags (0.2 in T at H/dx = 40 in the Buchner case, on time at 100); the gate's lift delays the experiment by ~0.1",
+            });
+            let peak = |s: &[(f64, f64)]| s.iter().map(|p| p.1).fold(f64::MIN, f64::max);
+            metrics.push(Metric {
+                name: "sensor 1 first-impact peak, |ln(sim/exp)|".into(),
+                value: (window_max(&sim, 2.0..=3.5) / peak(&exp)).ln().abs(),
+                tolerance: std::f64::consts::LN_2,
+                unit: "",
+                reason: "one repetition of an impact peak that scatters strongly from one repetition to the next (the paper's statistics); SPH smooths it over ~h/c0. Within a factor 2",
+            });
+        }
+        metrics.push(Metric {
+            name: format!("{title}: mean p/(ρgH) difference, 3 ≤ T ≤ 5.5"),
+            value: mean_difference(&sim, &exp, 3.0..=5.5),
+            tolerance: 0.1,
+            unit: "",
+            reason: "the quasi-static run-up load after the impact, repeatable in the experiment; 0.1 ρgH is the hydrostatic pressure of 0.1H of water",
+        });
+        curves.push(Curve::simulated(&label, sim).in_panel(*title));
+        curves.push(Curve::reference("Lobovský (2014)", thin(exp, 2000)).in_panel(*title));
+    }
+    for (k, (probe, title)) in GAUGES.iter().enumerate() {
+        let sim = scaled_series(app.world_mut(), probe, t_scale, 1.0 / h)
+            .ok_or(format!("no {probe} probe"))?;
+        let exp = reference_series(&level_file, k + 1)?;
+        metrics.push(Metric {
+            name: format!("{title}: RMS h/H difference, 0 ≤ T ≤ 7"),
+            value: rms_difference(&sim, &exp, 0.0..=7.0),
+            tolerance: if setup.quick { 0.12 } else { 0.08 },
+            unit: "",
+            reason: "the released column leads the lifted gate (Martin & Moyce case) and the breaking run-back is chaotic; the gauges read a thin jet's thickness only within dx",
+        });
+        curves.push(Curve::simulated(&label, sim).in_panel(*title));
+        curves.push(Curve::reference("Lobovský (2014)", exp).in_panel(*title));
+    }
+    Ok(CaseResult {
+        id: "lobovsky",
+        title: "Dam break H = 0.3 m, Lobovský et al. (2014)".into(),
+        reference: "Lobovský et al. (2014), one measured repetition of the wall pressures (Fig. 18) and the water levels of Fig. 16 (assets/reference/lobovsky2014_h300_*.csv)".into(),
+        x_label: "T = t·√(g/H)".into(),
+        y_label: "p/(ρgH), h/H".into(),
+        curves,
+        metrics,
+        particles: particles::<2>(&app),
+        dx,
+        wall_s: wall,
+        steps: steps(&app),
+    })
+}
+
+/// Largest value with time in `window`.
+fn window_max(s: &[(f64, f64)], window: std::ops::RangeInclusive<f64>) -> f64 {
+    s.iter()
+        .filter(|p| window.contains(&p.0))
+        .map(|p| p.1)
+        .fold(f64::NAN, f64::max)
+}
+
+/// At most `n` points of a dense series for plotting, keeping each stretch's extreme so that
+/// peaks survive.
+fn thin(s: Vec<(f64, f64)>, n: usize) -> Vec<(f64, f64)> {
+    let stride = s.len().div_ceil(n).max(1);
+    s.chunks(stride)
+        .map(|c| {
+            *c.iter()
+                .max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))
+                .unwrap()
+        })
+        .collect()
+}

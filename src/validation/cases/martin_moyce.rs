@@ -1,0 +1,90 @@
+//! Case 1: the surge front of a dam break against Martin & Moyce (1952).
+
+use super::*;
+use crate::reference::martin_moyce::{FrontErrors, relative_errors, summarise, surge_front_table};
+use crate::sim::probes::scaled_series;
+
+/// Surge front of Martin & Moyce's n² = 2 column (a = 1 m) against their Table 2.
+pub(super) fn martin_moyce(setup: &Setup) -> Result<CaseResult, String> {
+    let (quick, root) = (setup.quick, setup.root);
+    let dx = if quick { 0.025 } else { 0.0125 };
+    let s = scene(
+        setup,
+        "bench/dambreak_val2d.ron",
+        &[format!("particle_spacing={dx}")],
+    )?;
+    let dx = s.particle_spacing;
+    let a = 1.0f64;
+    let t_scale = (2.0 * 9.81 / a).sqrt();
+    let (mut app, wall) = run(s, Some(2.6 / t_scale))?;
+    let sim = scaled_series(app.world_mut(), "front", t_scale, 1.0 / a).ok_or("no front probe")?;
+    let text = std::fs::read_to_string(root.join("tests/data/mm1952_surge_front.csv"))
+        .map_err(|e| format!("tests/data/mm1952_surge_front.csv: {e}"))?;
+    let table = surge_front_table(&text);
+    let errors = relative_errors(&sim, &table, 2.5);
+    let FrontErrors { lag, rms, .. } = summarise(&errors);
+    // Front speed once the gate's effect has passed: least-squares dZ/dT over 1.4 ≤ T ≤ 2.5 of
+    // the table's points and of the simulation at the same times.
+    let late: Vec<(f64, f64, f64)> = super::series::at_reference_times(&sim, &table, 1.4..=2.5);
+    let slope = |pts: &[(f64, f64)]| {
+        let n = pts.len() as f64;
+        let (mt, mz) = (
+            pts.iter().map(|p| p.0).sum::<f64>() / n,
+            pts.iter().map(|p| p.1).sum::<f64>() / n,
+        );
+        pts.iter().map(|p| (p.0 - mt) * (p.1 - mz)).sum::<f64>()
+            / pts.iter().map(|p| (p.0 - mt).powi(2)).sum::<f64>()
+    };
+    let speed_sim = slope(&late.iter().map(|p| (p.0, p.1)).collect::<Vec<_>>());
+    let speed_exp = slope(&late.iter().map(|p| (p.0, p.2)).collect::<Vec<_>>());
+    Ok(CaseResult {
+        id: "martin_moyce",
+        title: "Dam break surge front, Martin & Moyce (1952), n² = 2".into(),
+        reference: "Martin & Moyce (1952) Table 2 (tests/data/mm1952_surge_front.csv)".into(),
+        x_label: "T = t·√(2g/a)".into(),
+        y_label: "Z = x/a".into(),
+        curves: vec![
+            Curve {
+                label: format!("Sluice, a/dx = {:.0}", a / dx),
+                points: sim.into_iter().filter(|p| p.0 <= 2.6).collect(),
+                markers: false,
+                panel: String::new(),
+            },
+            Curve {
+                label: "Martin & Moyce (1952)".into(),
+                points: table.into_iter().filter(|p| p.0 <= 2.6).collect(),
+                markers: true,
+                panel: String::new(),
+            },
+        ],
+        metrics: vec![
+            Metric {
+                name: "RMS relative Z error, T ≤ 2.5".into(),
+                value: rms,
+                tolerance: 0.17,
+                unit: "",
+                reason: "instantaneous release vs the experiment's lifting gate: the table starts ~0.25 late in T (the Buchner and Lobovský impacts, from faster gates, arrive on time), so SPH leads by 10–19 %",
+            },
+            Metric {
+                name: format!(
+                    "front speed dZ/dT, 1.4 ≤ T ≤ 2.5, relative error (table {speed_exp:.3})"
+                ),
+                value: speed_sim / speed_exp - 1.0,
+                tolerance: 0.08,
+                unit: "",
+                reason: "past the gate's delay the speed is the physics; the table's marks are 1/4 in apart (±4 % on a slope over ΔZ ≈ 1.3) and the thin tip is a few particles thick",
+            },
+            Metric {
+                name: "largest lag behind the table".into(),
+                value: lag.max(0.0),
+                tolerance: 0.03,
+                unit: "",
+                reason: "an instantaneous release can only lead a gate opening; a lag means numerical drag at the floor (mark spacing ±2 %)",
+            },
+        ],
+        particles: particles::<2>(&app),
+        dx,
+        wall_s: wall,
+        steps: steps(&app),
+    })
+}

@@ -1,0 +1,83 @@
+//! The validation cases: each runs a shipped scene headless, compares with its reference in the
+//! reference's own non-dimensional units, and states its metrics and tolerances.
+
+mod buchner;
+mod hydrostatic;
+mod lobovsky;
+mod martin_moyce;
+pub mod series;
+mod sod;
+mod spheric;
+mod taylor_green;
+mod wall_noise;
+
+pub(crate) use super::{CaseResult, Curve, Metric};
+use crate::scene::{SceneSpec, load_scene};
+use crate::sim::{SimStatus, SphState, headless_app, run_headless};
+pub(crate) use bevy::prelude::*;
+use std::path::Path;
+use std::time::Instant;
+
+/// Case names, in report order.
+pub const CASES: [&str; 8] = [
+    "martin_moyce",
+    "buchner",
+    "lobovsky",
+    "spheric",
+    "sod",
+    "hydrostatic",
+    "taylor_green",
+    "wall_noise",
+];
+
+/// How a case is run: coarse or full resolution, the project root, and extra scene overrides
+/// (a study's `--vary` values; they win over the case's own resolution).
+#[derive(Clone, Copy)]
+pub struct Setup<'a> {
+    pub quick: bool,
+    pub root: &'a Path,
+    pub overrides: &'a [String],
+}
+
+pub(super) fn scene(setup: &Setup, file: &str, own: &[String]) -> Result<SceneSpec, String> {
+    let all: Vec<String> = own.iter().chain(setup.overrides).cloned().collect();
+    load_scene(&setup.root.join("scenes").join(file), &all).map_err(|e| e.to_string())
+}
+
+/// How the error of a run that blew up starts (a study records such runs instead of stopping).
+pub const SIMULATION_FAILED: &str = "simulation failed: ";
+
+/// Runs `scene` to `until`; the app and the wall time.
+pub(super) fn run(scene: SceneSpec, until: Option<f64>) -> Result<(App, f64), String> {
+    let t0 = Instant::now();
+    let mut app = headless_app(scene, None);
+    match run_headless(&mut app, until, |_| {}) {
+        SimStatus::Failed(m) => Err(format!("{SIMULATION_FAILED}{m}")),
+        _ => Ok((app, t0.elapsed().as_secs_f64())),
+    }
+}
+
+pub(super) fn particles<const D: usize>(app: &App) -> usize {
+    app.world().resource::<SphState<D>>().particles.len()
+}
+
+pub(super) fn steps(app: &App) -> u64 {
+    app.world()
+        .resource::<crate::sim::SimClock>()
+        .advection_steps
+}
+
+/// Runs the case `id`; `setup.root` is the project directory (scenes/, tests/data/, assets/).
+pub fn run_case(id: &str, setup: &Setup) -> Result<CaseResult, String> {
+    match id {
+        "martin_moyce" => martin_moyce::martin_moyce(setup),
+        "buchner" => buchner::buchner(setup),
+        "lobovsky" => lobovsky::lobovsky(setup),
+        "spheric" => spheric::spheric(setup),
+        "sod" => sod::sod(setup),
+        "hydrostatic" => hydrostatic::hydrostatic(setup),
+        "taylor_green" => taylor_green::taylor_green(setup),
+        "wall_noise" => wall_noise::wall_noise(setup),
+        _ => Err(format!("unknown case `{id}`; cases: {}", CASES.join(", "))),
+    }
+}

@@ -1,0 +1,97 @@
+//! Case 4: SPHERIC Test 2 (Kleefsman et al. 2005), the 3D dam break against a box: water heights
+//! H1–H4 and box pressures P1, P3, P5, P7 (all eight are in the scene's live plots).
+
+use super::series::*;
+use super::*;
+use crate::sim::probes::scaled_series;
+
+/// (probe, column in assets/reference/spheric_test2.csv, panel title).
+const GAUGES: [(&str, usize, &str); 4] = [
+    ("H1", 9, "H1, x = 0.496 m"),
+    ("H2", 10, "H2, x = 0.992 m"),
+    ("H3", 11, "H3, x = 1.488 m"),
+    ("H4", 12, "H4, x = 2.638 m (in the column)"),
+];
+const SENSORS: [(&str, usize, &str); 4] = [
+    ("P1", 1, "P1, box front, z = 0.021 m"),
+    ("P3", 3, "P3, box front, z = 0.101 m"),
+    ("P5", 5, "P5, box top, x = 0.8035 m"),
+    ("P7", 7, "P7, box top, x = 0.7235 m"),
+];
+
+pub(super) fn spheric(setup: &Setup) -> Result<CaseResult, String> {
+    let dx = if setup.quick { 0.05 } else { 0.03 };
+    let s = scene(
+        setup,
+        "dam_break_obstacle_3d.ron",
+        &[format!("particle_spacing={dx}")],
+    )?;
+    let dx = s.particle_spacing;
+    let h = 0.55f64;
+    let t_scale = (9.81 / h).sqrt();
+    let p_scale = 1.0 / (1000.0 * 9.81 * h);
+    let (mut app, wall) = run(s, Some(2.0))?;
+    let file = setup.root.join("assets/reference/spheric_test2.csv");
+    let scaled = |v: Vec<(f64, f64)>, k: f64| -> Vec<(f64, f64)> {
+        v.into_iter().map(|(t, y)| (t * t_scale, y * k)).collect()
+    };
+    let label = format!("Sluice, H/dx = {:.0}", h / dx);
+    let (mut curves, mut metrics) = (vec![], vec![]);
+    for (probe, column, title) in GAUGES {
+        let sim = scaled_series(app.world_mut(), probe, t_scale, 1.0 / h)
+            .ok_or(format!("no {probe} probe"))?;
+        let end = 2.0 * t_scale;
+        let exp: Vec<(f64, f64)> = scaled(reference_series(&file, column)?, 1.0 / h)
+            .into_iter()
+            .filter(|p| p.0 <= end)
+            .collect();
+        metrics.push(Metric {
+            name: format!("{title}: RMS h/H difference, 0 ≤ t ≤ 2 s"),
+            value: rms_difference(&sim, &exp, 0.0..=end),
+            tolerance: 0.1,
+            unit: "",
+            reason: "the collapse and the wave over the box; at H/dx ≈ 11–18 a thin sheet is one particle thick, which the gauge reads as dx/H ≈ 0.05–0.09",
+        });
+        curves.push(Curve::simulated(&label, sim).in_panel(title));
+        curves.push(Curve::reference("Kleefsman et al. (2005)", exp).in_panel(title));
+    }
+    for (probe, column, title) in SENSORS {
+        let sim = scaled_series(app.world_mut(), probe, t_scale, p_scale)
+            .ok_or(format!("no {probe} probe"))?;
+        let exp: Vec<(f64, f64)> = scaled(reference_series(&file, column)?, p_scale)
+            .into_iter()
+            .filter(|p| p.0 <= 2.0 * t_scale)
+            .collect();
+        if probe == "P1" {
+            metrics.push(Metric {
+                name: "P1 impact time error (first p/(ρgH) > 0.3), in T".into(),
+                value: first_above(&sim, 0.3) - first_above(&exp, 0.3),
+                tolerance: 0.2,
+                unit: "",
+                reason: "the front reaches the box at T ≈ 1.7; the experiment's gate opens in finite time (~0.1 in T) and a coarse front lags by up to 0.1",
+            });
+            metrics.push(Metric {
+                name: "P1 mean p/(ρgH) difference, 1 ≤ t ≤ 1.5 s".into(),
+                value: mean_difference(&sim, &exp, 1.0 * t_scale..=1.5 * t_scale),
+                tolerance: 0.1,
+                unit: "",
+                reason: "the quasi-steady load of the flow held up by the box; 0.1 ρgH is the hydrostatic pressure of 5.5 cm of water",
+            });
+        }
+        curves.push(Curve::simulated(&label, sim).in_panel(title));
+        curves.push(Curve::reference("Kleefsman et al. (2005)", exp).in_panel(title));
+    }
+    Ok(CaseResult {
+        id: "spheric",
+        title: "SPHERIC Test 2: 3D dam break against a box (Kleefsman et al. 2005)".into(),
+        reference: "Kleefsman et al. (2005) / SPHERIC Test 2 measurements (assets/reference/spheric_test2.csv; H1/H3 columns reordered per SOURCE.txt)".into(),
+        x_label: "T = t·√(g/H), H = 0.55 m".into(),
+        y_label: "h/H, p/(ρgH)".into(),
+        curves,
+        metrics,
+        particles: particles::<3>(&app),
+        dx,
+        wall_s: wall,
+        steps: steps(&app),
+    })
+}
