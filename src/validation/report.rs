@@ -44,25 +44,31 @@ pub fn write(dir: &Path, cases: &[CaseResult], quick: bool) -> Result<(), String
         write_atomic(&dir.join(format!("{}.csv", c.id)), csv.as_bytes())
             .map_err(|e| format!("cannot write {}.csv: {e}", c.id))?;
         super::plot::write_png(c, &dir.join(format!("{}.png", c.id)))?;
-        let _ = writeln!(
-            md,
-            "\n## {}\n\n{}\n\nReference: {}\n\n![{}]({}.png)\n\n| metric | value | tolerance | result | reason |\n|---|---|---|---|---|",
-            c.id, c.title, c.reference, c.id, c.id
-        );
-        for m in &c.metrics {
-            let _ = writeln!(
-                md,
-                "| {} | {:.4} {} | {} {} | {} | {} |",
-                m.name,
-                m.value,
-                m.unit,
-                m.tolerance,
-                m.unit,
-                if m.pass() { "pass" } else { "**FAIL**" },
-                m.reason
-            );
-        }
+        case_section(&mut md, c, "##", "");
     }
     write_atomic(&dir.join("report.md"), md.as_bytes())
         .map_err(|e| format!("cannot write report.md: {e}"))
+}
+
+/// One case's section: heading, title, reference, its plot (under `image_dir`) and the table of
+/// metrics with value, tolerance, result and the tolerance's reason.
+pub fn case_section(md: &mut String, c: &CaseResult, heading: &str, image_dir: &str) {
+    let _ = writeln!(
+        md,
+        "\n{heading} {}\n\n{}\n\nReference: {}\n\n![{}]({image_dir}{}.png)\n\n| metric | value | tolerance | result | reason |\n|---|---|---|---|---|",
+        c.id, c.title, c.reference, c.id, c.id
+    );
+    for m in &c.metrics {
+        let _ = writeln!(
+            md,
+            "| {} | {:.4} {} | {} {} | {} | {} |",
+            m.name,
+            m.value,
+            m.unit,
+            m.tolerance,
+            m.unit,
+            if m.pass() { "pass" } else { "**FAIL**" },
+            m.reason
+        );
+    }
 }

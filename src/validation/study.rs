@@ -252,6 +252,14 @@ pub fn run_study(
     Ok(runs)
 }
 
+/// A series key without JSON punctuation, for the plot's legend
+/// (`scheme={"Classic":{"alpha":0.02}}` → `scheme=Classic alpha 0.02`).
+fn legend_label(key: &str) -> String {
+    key.replace("riemann.", "")
+        .replace(['"', '{', '}'], "")
+        .replace(':', " ")
+}
+
 fn plot(runs: &[Run], case: &str, metric: &str, path: &Path) -> Result<(), String> {
     super::plot::register_font();
     let pos: Vec<&Run> = runs
@@ -306,7 +314,7 @@ fn plot(runs: &[Run], case: &str, metric: &str, path: &Path) -> Result<(), Strin
         let label = if key.is_empty() {
             "baseline".to_owned()
         } else {
-            key.clone()
+            legend_label(key)
         };
         chart
             .draw_series(LineSeries::new(
@@ -345,6 +353,8 @@ fn plot(runs: &[Run], case: &str, metric: &str, path: &Path) -> Result<(), Strin
         .map_err(e)?;
     chart
         .configure_series_labels()
+        // Cheap and accurate at once is the corner no run reaches: the legend never hides one.
+        .position(SeriesLabelPosition::LowerLeft)
         .label_font(("sans-serif", 13))
         .background_style(WHITE.mix(0.85))
         .border_style(BLACK)
