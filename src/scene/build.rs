@@ -86,16 +86,8 @@ impl<const D: usize> SolidInfo<D> {
             }
             SolidGeometry::Tank { .. } => return None,
             SolidGeometry::Obstacle { shape } => {
-                // Outward normal from the signed distance's gradient (central differences).
-                let q = p - offset;
-                let eps = 1e-4f32;
-                for k in 0..D {
-                    let mut a = q;
-                    let mut b = q;
-                    a[k] += eps;
-                    b[k] -= eps;
-                    n[k] = shape.signed_distance(a) - shape.signed_distance(b);
-                }
+                // Outward normal from the signed distance's gradient.
+                n = distance_gradient(shape, p - offset);
                 let len = n.norm();
                 if len.is_nan() || len <= 0.0 {
                     return None;
@@ -125,14 +117,9 @@ impl<const D: usize> SolidInfo<D> {
             SolidGeometry::Obstacle { shape } => {
                 // The signed distance's gradient; one-sided where the central difference cancels
                 // (the mid-plane of a plate, equidistant from both faces).
-                let eps = 1e-4f32;
+                let eps = GRADIENT_STEP;
                 let d0 = shape.signed_distance(p);
-                for k in 0..D {
-                    let (mut a, mut b) = (p, p);
-                    a[k] += eps;
-                    b[k] -= eps;
-                    n[k] = shape.signed_distance(a) - shape.signed_distance(b);
-                }
+                n = distance_gradient(shape, p);
                 if n.norm() < 1e-3 * eps {
                     for k in 0..D {
                         let mut a = p;
@@ -149,6 +136,22 @@ impl<const D: usize> SolidInfo<D> {
             Vect::ZERO
         }
     }
+}
+
+/// The finite-difference step of `distance_gradient` [m].
+const GRADIENT_STEP: f32 = 1e-4;
+
+/// The signed distance's gradient at `q` by central differences, unnormalised (its length is
+/// 2·GRADIENT_STEP where the distance is smooth, zero where the two sides cancel).
+fn distance_gradient<const D: usize>(shape: &SolidShape<D>, q: Vect<D>) -> Vect<D> {
+    let mut n = Vect::<D>::ZERO;
+    for k in 0..D {
+        let (mut a, mut b) = (q, q);
+        a[k] += GRADIENT_STEP;
+        b[k] -= GRADIENT_STEP;
+        n[k] = shape.signed_distance(a) - shape.signed_distance(b);
+    }
+    n
 }
 
 /// Numbers derived from a scene once (h, c0, U_ref, layers, fluid height).

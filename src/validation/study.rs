@@ -124,14 +124,8 @@ pub fn convergence_orders(runs: &[Run]) -> Vec<(String, f64, usize)> {
         .into_iter()
         .filter(|g| g.1.len() >= 2)
         .map(|(key, pts)| {
-            let n = pts.len() as f64;
-            let (mx, my) = (
-                pts.iter().map(|p| p.0).sum::<f64>() / n,
-                pts.iter().map(|p| p.1).sum::<f64>() / n,
-            );
-            let sxy: f64 = pts.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
-            let sxx: f64 = pts.iter().map(|p| (p.0 - mx).powi(2)).sum();
-            (key, if sxx > 0.0 { sxy / sxx } else { f64::NAN }, pts.len())
+            let order = super::cases::series::least_squares_slope(&pts);
+            (key, order, pts.len())
         })
         .collect()
 }

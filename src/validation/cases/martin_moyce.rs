@@ -26,15 +26,7 @@ pub(super) fn martin_moyce(setup: &Setup) -> Result<CaseResult, String> {
     // Front speed once the gate's effect has passed: least-squares dZ/dT over 1.4 ≤ T ≤ 2.5 of
     // the table's points and of the simulation at the same times.
     let late: Vec<(f64, f64, f64)> = super::series::at_reference_times(&sim, &table, 1.4..=2.5);
-    let slope = |pts: &[(f64, f64)]| {
-        let n = pts.len() as f64;
-        let (mt, mz) = (
-            pts.iter().map(|p| p.0).sum::<f64>() / n,
-            pts.iter().map(|p| p.1).sum::<f64>() / n,
-        );
-        pts.iter().map(|p| (p.0 - mt) * (p.1 - mz)).sum::<f64>()
-            / pts.iter().map(|p| (p.0 - mt).powi(2)).sum::<f64>()
-    };
+    let slope = super::series::least_squares_slope;
     let speed_sim = slope(&late.iter().map(|p| (p.0, p.1)).collect::<Vec<_>>());
     let speed_exp = slope(&late.iter().map(|p| (p.0, p.2)).collect::<Vec<_>>());
     Ok(CaseResult {

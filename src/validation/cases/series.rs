@@ -6,6 +6,18 @@ use crate::reference::table::read_table;
 use std::ops::RangeInclusive;
 use std::path::Path;
 
+/// Least-squares slope of y against x (NaN when the x values do not spread).
+pub fn least_squares_slope(pts: &[(f64, f64)]) -> f64 {
+    let n = pts.len() as f64;
+    let (mx, my) = (
+        pts.iter().map(|p| p.0).sum::<f64>() / n,
+        pts.iter().map(|p| p.1).sum::<f64>() / n,
+    );
+    let sxy: f64 = pts.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
+    let sxx: f64 = pts.iter().map(|p| (p.0 - mx).powi(2)).sum();
+    if sxx > 0.0 { sxy / sxx } else { f64::NAN }
+}
+
 /// Columns `(0, column)` of a reference table, sorted by the first.
 pub fn reference_series(path: &Path, column: usize) -> Result<Vec<(f64, f64)>, String> {
     let mut s: Vec<(f64, f64)> = read_table(path)?

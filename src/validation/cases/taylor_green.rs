@@ -22,14 +22,7 @@ pub(super) fn taylor_green(setup: &Setup) -> Result<CaseResult, String> {
     // Least-squares slope of ln(E/E0) over the whole run: the decay is exponential from t = 0
     // because the start is the exact balanced state.
     let pts: Vec<(f64, f64)> = ratio.iter().map(|&(t, r)| (t, r.ln())).collect();
-    let n = pts.len() as f64;
-    let (st, sl) = (
-        pts.iter().map(|p| p.0).sum::<f64>() / n,
-        pts.iter().map(|p| p.1).sum::<f64>() / n,
-    );
-    let slope = pts.iter().map(|p| (p.0 - st) * (p.1 - sl)).sum::<f64>()
-        / pts.iter().map(|p| (p.0 - st).powi(2)).sum::<f64>();
-    let rate = -slope;
+    let rate = -super::series::least_squares_slope(&pts);
     let exact: Vec<(f64, f64)> = ratio
         .iter()
         .map(|&(t, _)| (t, (-exact_rate * t).exp()))
