@@ -2,11 +2,13 @@
 //!
 //! - [`core`]: the numerical scheme over plain arrays (no ECS).
 //! - [`geometry`]: solid shapes.
+//! - [`draw`]: particle pictures (projection, colour map, splats) for the window and `sluice render`.
 //! - [`scene`]: the RON scene format.
 //! - [`sim`]: the bevy ECS layer (`SphPlugin`, effects, entities, probes).
 
 pub mod cli;
 pub mod core;
+pub mod draw;
 pub mod geometry;
 #[cfg(feature = "gui")]
 pub mod gui;

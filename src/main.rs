@@ -1,7 +1,7 @@
 //! The `sluice` binary.
 
 use clap::Parser;
-use sluice::cli::{Cli, Command, DEFAULT_SCENE, accuracy, bench, run, study, validate};
+use sluice::cli::{Cli, Command, DEFAULT_SCENE, accuracy, bench, render, run, study, validate};
 
 fn main() {
     let cli = Cli::parse();
@@ -11,6 +11,7 @@ fn main() {
         Some(Command::Validate(args)) => validate::validate(&args),
         Some(Command::Study(args)) => study::study(&args),
         Some(Command::Accuracy(args)) => accuracy::accuracy(&args),
+        Some(Command::Render(args)) => render::render(&args),
         None => {
             // No arguments: the default scene in the window (headless in a build without one,
             // where, like `run`, it refuses to overwrite earlier results without --force).

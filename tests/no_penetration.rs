@@ -35,8 +35,8 @@ fn deepest<const D: usize>(st: &SphState<D>) -> (f32, Culprit<D>) {
     worst
 }
 
-fn check<const D: usize>(name: &str) {
-    let scene = common::scene(name, &[]);
+fn check<const D: usize>(name: &str, overrides: &[&str]) {
+    let scene = common::scene(name, overrides);
     let scene_dx = scene.particle_spacing as f32;
     let until = scene.end_time.min(0.5);
     let mut worst = (f32::MIN, None, 0.0);
@@ -64,30 +64,37 @@ fn check<const D: usize>(name: &str) {
 
 #[test]
 fn hydrostatic_2d_keeps_fluid_out_of_walls() {
-    check::<2>("hydrostatic_2d.ron");
+    check::<2>("hydrostatic_2d.ron", &[]);
 }
 
 #[test]
 fn sod_shock_tube_1d_keeps_gas_out_of_walls() {
-    check::<1>("sod_shock_tube_1d.ron");
+    check::<1>("sod_shock_tube_1d.ron", &[]);
 }
 
 #[test]
 fn dam_break_obstacle_2d_keeps_fluid_out_of_walls_and_obstacle() {
-    check::<2>("dam_break_obstacle_2d.ron");
+    check::<2>("dam_break_obstacle_2d.ron", &[]);
 }
 
 #[test]
 fn dam_break_2d_keeps_fluid_out_of_walls() {
-    check::<2>("dam_break_2d.ron");
+    check::<2>("dam_break_2d.ron", &[]);
 }
 
 #[test]
 fn dambreak_val2d_keeps_fluid_out_of_walls() {
-    check::<2>("bench/dambreak_val2d.ron");
+    check::<2>("bench/dambreak_val2d.ron", &[]);
 }
 
 #[test]
-fn dam_break_obstacle_3d_keeps_fluid_out_of_walls_and_box() {
-    check::<3>("dam_break_obstacle_3d.ron");
+fn spheric_test2_3d_keeps_fluid_out_of_walls_and_box() {
+    check::<3>("spheric_test2_3d.ron", &[]);
+}
+
+/// The seed's 3D case at 2 cm (H/dx = 20) rather than its shipped 1 cm: 0.5 s at 1 cm costs
+/// minutes of CI for the same geometry.
+#[test]
+fn dam_break_obstacle_3d_keeps_fluid_out_of_walls_and_block() {
+    check::<3>("dam_break_obstacle_3d.ron", &["particle_spacing=0.02"]);
 }

@@ -1,5 +1,5 @@
 //! Contract: every scheme option the scene format offers runs a dam break stably and moves its
-//! front: kernels (cubic spline, Wendland C2), impedance (mean ρc, Roe), dissipation (limiter,
+//! front: kernels (cubic spline, Wendland C2), impedance (mean ρc, the seed's C_RL `Roe`, `RoeProduct`), dissipation (limiter,
 //! full), wall pressure (clamped, extrapolated) and equations of state (linear, Tait γ = 7).
 //! Each variant runs Martin & Moyce's column at a/dx = 20 to T = 2 and must stay finite (the
 //! guard), keep |ρ−ρ0|/ρ0 below 3·U_ref/c0 = 0.3, and put the front within 20% of the table at
@@ -48,6 +48,7 @@ fn every_scheme_option_runs_a_dam_break() {
         &[],
         &["kernel=WendlandC2"],
         &["riemann.impedance=Roe"],
+        &["riemann.impedance=RoeProduct"],
         &["riemann.wall_pressure=Extrapolated"],
         &["fluid.eos={\"Tait\":{\"gamma\":7}}"],
         &["effects=[\"Gravity\"]"],

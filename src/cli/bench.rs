@@ -1,6 +1,8 @@
 //! `sluice bench`: fixed cases for a fixed number of advection steps; prints a table and
 //! optionally writes JSON records. Throughput counts every particle (fluid and boundary) times
-//! acoustic sub-steps per wall second.
+//! acoustic sub-steps per wall second. The seed's 3D case runs at several spacings with its
+//! memory per particle, and its cost at the paper's dx = 0.002 m is run when it fits in memory
+//! or else extrapolated (and labelled so).
 
 use crate::reference::martin_moyce::{relative_errors, surge_front_table};
 use crate::scene::{SceneSpec, load_scene};
@@ -44,6 +46,11 @@ pub struct Record {
     pub simulated_s: f64,
     /// Largest |Z − Z_MM|/Z_MM for T ≤ 2.5 (time-to-solution cases only).
     pub surge_front_max_error: Option<f64>,
+    /// Resident memory the case added (VmRSS after its steps minus before its app was built),
+    /// per particle [bytes].
+    pub bytes_per_particle: Option<f64>,
+    /// True when the figures are projected from a smaller run rather than measured.
+    pub extrapolated: bool,
 }
 
 /// How long a case runs.
@@ -51,6 +58,8 @@ pub struct Record {
 enum Length {
     /// A fixed number of advection steps (throughput).
     Steps,
+    /// At most this many advection steps after one warm-up step (large cases).
+    FewSteps(u64),
     /// To T = t·√(2g/a) = 2.5 of the Martin & Moyce column (a = 1 m): time to solution, with the
     /// surge-front error against the table.
     ToMartinMoyce,
@@ -58,6 +67,26 @@ enum Length {
 
 /// Martin & Moyce's table, as the tests use it.
 const MM_TABLE: &str = include_str!("../../tests/data/mm1952_surge_front.csv");
+
+/// The seed's 3D case at the paper's spacing: run only if the memory measured at the next
+/// coarser spacing says it fits, else extrapolated from it.
+const SEED_3D_PAPER: &str = "seed_3d_dx0.002";
+
+/// Resident set size of this process [bytes] (Linux; None elsewhere).
+fn resident_bytes() -> Option<f64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with("VmRSS:"))?;
+    let kb: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kb * 1024.0)
+}
+
+/// Memory the kernel could still give this process [bytes] (Linux; None elsewhere).
+fn available_bytes() -> Option<f64> {
+    let info = std::fs::read_to_string("/proc/meminfo").ok()?;
+    let line = info.lines().find(|l| l.starts_with("MemAvailable:"))?;
+    let kb: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kb * 1024.0)
+}
 
 /// (name, scene file, overrides, length)
 fn cases() -> Vec<(&'static str, &'static str, Vec<String>, Length)> {
@@ -70,9 +99,33 @@ fn cases() -> Vec<(&'static str, &'static str, Vec<String>, Length)> {
         ),
         (
             "spheric_3d_100k",
-            "scenes/dam_break_obstacle_3d.ron",
+            "scenes/spheric_test2_3d.ron",
             vec!["particle_spacing=0.025".into()],
             Length::Steps,
+        ),
+        (
+            "seed_3d_dx0.01",
+            "scenes/dam_break_obstacle_3d.ron",
+            vec!["particle_spacing=0.01".into()],
+            Length::FewSteps(10),
+        ),
+        (
+            "seed_3d_dx0.005",
+            "scenes/dam_break_obstacle_3d.ron",
+            vec!["particle_spacing=0.005".into()],
+            Length::FewSteps(4),
+        ),
+        (
+            "seed_3d_dx0.004",
+            "scenes/dam_break_obstacle_3d.ron",
+            vec!["particle_spacing=0.004".into()],
+            Length::FewSteps(3),
+        ),
+        (
+            SEED_3D_PAPER,
+            "scenes/dam_break_obstacle_3d.ron",
+            vec!["particle_spacing=0.002".into()],
+            Length::FewSteps(2),
         ),
         (
             "dambreak_val2d_dx0.01",
@@ -96,10 +149,12 @@ fn measure<const D: usize>(
     length: Length,
     threads: Option<usize>,
 ) -> Record {
+    let rss0 = resident_bytes();
     let mut app = headless_app(scene, threads);
     crate::sim::app::ready(&mut app);
     let warmup = match length {
         Length::Steps => 5,
+        Length::FewSteps(_) => 1,
         Length::ToMartinMoyce => 0,
     };
     for _ in 0..warmup {
@@ -115,6 +170,11 @@ fn measure<const D: usize>(
                 app.update();
             }
         }
+        Length::FewSteps(n) => {
+            for _ in 0..steps.min(n) {
+                app.update();
+            }
+        }
         Length::ToMartinMoyce => {
             app.world_mut().resource_mut::<SimClock>().end_time = 2.55 / t_scale;
             while *app.world().resource::<crate::sim::SimStatus>() == crate::sim::SimStatus::Running
@@ -125,7 +185,7 @@ fn measure<const D: usize>(
     }
     let wall = start.elapsed().as_secs_f64();
     let surge_front_max_error = match length {
-        Length::Steps => None,
+        Length::Steps | Length::FewSteps(_) => None,
         Length::ToMartinMoyce => {
             let sim = crate::sim::probes::scaled_series(app.world_mut(), "front", t_scale, 1.0)
                 .expect("the case has a surge-front probe");
@@ -138,7 +198,9 @@ fn measure<const D: usize>(
             )
         }
     };
+    let rss1 = resident_bytes();
     let world = app.world();
+    let particles = world.resource::<SphState<D>>().particles.len();
     let c1 = world.resource::<SimClock>();
     let t1 = world.resource::<StageTimers>();
     let mut diff = StageTimers::default();
@@ -148,7 +210,7 @@ fn measure<const D: usize>(
     Record {
         case: name.into(),
         dim: D,
-        particles: world.resource::<SphState<D>>().particles.len(),
+        particles,
         steps: c1.acoustic_steps - c0.acoustic_steps,
         advection_steps: c1.advection_steps - c0.advection_steps,
         wall_s: wall,
@@ -161,13 +223,45 @@ fn measure<const D: usize>(
             .collect(),
         simulated_s: c1.time - c0.time,
         surge_front_max_error,
+        bytes_per_particle: rss0
+            .zip(rss1)
+            .map(|(a, b)| (b - a).max(0.0) / particles as f64),
+        extrapolated: false,
+    }
+}
+
+/// The seed's 3D case at the paper's spacing projected from `coarse` (the same scene at a
+/// coarser spacing): the particle count is counted by building the particles; memory scales
+/// with it at the measured bytes per particle, and wall time per simulated second with
+/// particles × sub-steps per simulated second (∝ 1/dx at a fixed acoustic CFL) at the
+/// measured per-particle throughput.
+fn extrapolate(name: &str, scene: &SceneSpec, coarse: &Record, coarse_dx: f64) -> Record {
+    let (parts, _) = crate::scene::build::build_particles::<3>(scene);
+    let particles = parts.len();
+    let dx = scene.particle_spacing;
+    let substeps_per_sim_s = coarse.steps as f64 / coarse.simulated_s * coarse_dx / dx;
+    let wall_s_per_sim_s = particles as f64 * substeps_per_sim_s / coarse.particle_steps_per_s;
+    Record {
+        case: name.into(),
+        dim: 3,
+        particles,
+        steps: 0,
+        advection_steps: 0,
+        wall_s: 0.0,
+        particle_steps_per_s: coarse.particle_steps_per_s,
+        wall_s_per_sim_s,
+        stage_share: coarse.stage_share.clone(),
+        simulated_s: 0.0,
+        surge_front_max_error: None,
+        bytes_per_particle: coarse.bytes_per_particle,
+        extrapolated: true,
     }
 }
 
 pub fn bench(args: &BenchArgs) -> i32 {
-    let mut records = Vec::new();
+    let mut records: Vec<Record> = Vec::new();
     println!(
-        "{:<24} {:>3} {:>9} {:>8} {:>8} {:>8} {:>12} {:>9} {:>6} {:>6} {:>9}",
+        "{:<24} {:>3} {:>9} {:>8} {:>8} {:>8} {:>12} {:>9} {:>6} {:>6} {:>9} {:>8}",
         "case",
         "dim",
         "particles",
@@ -178,7 +272,8 @@ pub fn bench(args: &BenchArgs) -> i32 {
         "wall/sim",
         "sync%",
         "bin%",
-        "MM_err%"
+        "MM_err%",
+        "B/part"
     );
     for (name, file, overrides, length) in cases() {
         if args.case.as_deref().is_some_and(|c| !name.contains(c)) {
@@ -191,15 +286,40 @@ pub fn bench(args: &BenchArgs) -> i32 {
                 return 2;
             }
         };
-        if let Length::Steps = length {
+        if let Length::Steps | Length::FewSteps(_) = length {
             scene.end_time = 1e9;
         }
-        let r = match scene.dimension {
-            2 => measure::<2>(name, scene, args.steps, length, args.threads),
-            _ => measure::<3>(name, scene, args.steps, length, args.threads),
+        let r = if name == SEED_3D_PAPER {
+            // Run it only if the bytes per particle measured at the next coarser spacing,
+            // times its particle count, leave a quarter of the available memory free.
+            let Some(coarse) = records.iter().rev().find(|r| r.case.starts_with("seed_3d_"))
+            else {
+                eprintln!("{name}: skipped (needs a coarser seed_3d case in the same run)");
+                continue;
+            };
+            let coarse_dx: f64 = coarse.case["seed_3d_dx".len()..].parse().unwrap_or(0.004);
+            let projected = extrapolate(name, &scene, coarse, coarse_dx);
+            let need = projected.bytes_per_particle.unwrap_or(f64::INFINITY)
+                * projected.particles as f64;
+            let fits = available_bytes().is_some_and(|a| need < 0.75 * a);
+            if fits {
+                measure::<3>(name, scene, args.steps, length, args.threads)
+            } else {
+                eprintln!(
+                    "{name}: {:.1} GB projected does not fit in 3/4 of the available memory: extrapolated from {}",
+                    need / 1e9,
+                    coarse.case
+                );
+                projected
+            }
+        } else {
+            match scene.dimension {
+                2 => measure::<2>(name, scene, args.steps, length, args.threads),
+                _ => measure::<3>(name, scene, args.steps, length, args.threads),
+            }
         };
         println!(
-            "{:<24} {:>3} {:>9} {:>8} {:>8.4} {:>8.2} {:>12.2} {:>9.1} {:>6.1} {:>6.1} {:>9}",
+            "{:<24} {:>3} {:>9} {:>8} {:>8.4} {:>8.2} {:>12.2} {:>9.1} {:>6.1} {:>6.1} {:>9} {:>8}{}",
             r.case,
             r.dim,
             r.particles,
@@ -212,7 +332,11 @@ pub fn bench(args: &BenchArgs) -> i32 {
             100.0 * r.stage_share["bin"],
             r.surge_front_max_error
                 .map(|e| format!("{:.1}", 100.0 * e))
-                .unwrap_or_else(|| "-".into())
+                .unwrap_or_else(|| "-".into()),
+            r.bytes_per_particle
+                .map(|b| format!("{b:.0}"))
+                .unwrap_or_else(|| "-".into()),
+            if r.extrapolated { "  (extrapolated)" } else { "" }
         );
         records.push(r);
     }

@@ -1,7 +1,8 @@
-//! The `sluice` command line: `run`, `bench`, `validate`, `study`.
+//! The `sluice` command line: `run`, `bench`, `validate`, `study`, `accuracy`, `render`.
 
 pub mod accuracy;
 pub mod bench;
+pub mod render;
 pub mod run;
 pub mod study;
 pub mod validate;
@@ -32,6 +33,9 @@ pub enum Command {
     Study(study::StudyArgs),
     /// Generate docs/accuracy.md: every validation case and the error-against-time studies.
     Accuracy(accuracy::AccuracyArgs),
+    /// Draw a finished run's frames as PNG snapshots (pressure, speed or density, colour bar,
+    /// time and scale; 3D as a view and a mid-span slice).
+    Render(render::RenderArgs),
 }
 
 /// The scene a bare `sluice` runs.

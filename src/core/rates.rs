@@ -47,6 +47,19 @@ pub fn peers<const D: usize>(parts: &Particles<D>) -> Vec<Peer<D>> {
         .collect()
 }
 
+/// (g − a_w)·(r_w − r_i) for wall particle `pair.j` of solid `owner`: the pressure of the
+/// wall's mirrored state exceeds p_i by ρ_i times this (the hydrostatic and inertial head between
+/// the fluid particle and the wall particle).
+#[inline(always)]
+pub fn wall_lift<const D: usize>(scheme: &Scheme<D>, owner: u16, pair: &Pair<D>) -> f32 {
+    let a_w = scheme
+        .solids
+        .get(owner as usize)
+        .map(|s| s.acceleration)
+        .unwrap_or(Vect::ZERO);
+    (scheme.gravity - a_w).dot(pair.e) * pair.r
+}
+
 /// Solves the pair problem of fluid particle `me` with neighbour `pair` (mirrored if a wall);
 /// returns the interface state, v_i − v*, and V_j.
 #[inline(always)]
@@ -61,12 +74,7 @@ fn solve_pair<const D: usize>(
     let (v_j, p_j, rho_j, c_j) = if other.owner == FLUID {
         (other.vel, other.p, other.rho, other.c)
     } else {
-        let a_w = scheme
-            .solids
-            .get(other.owner as usize)
-            .map(|s| s.acceleration)
-            .unwrap_or(Vect::ZERO);
-        let lift = (scheme.gravity - a_w).dot(pair.e) * pair.r;
+        let lift = wall_lift(scheme, other.owner, pair);
         let p_w = match scheme.riemann.wall_pressure {
             WallPressure::Clamped => me.p.max(0.0) + me.rho * lift.max(0.0),
             WallPressure::Extrapolated => (me.p + me.rho * lift).max(0.0),

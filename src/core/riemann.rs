@@ -14,9 +14,13 @@ pub enum Impedance {
     /// Z = ρ̄ c̄ with arithmetic means (Zhang, Hu & Adams 2017).
     #[default]
     MeanDensitySoundSpeed,
-    /// Roe-averaged impedance (the seed's C_RL, eq. 15): ρ = √(ρ_L ρ_R),
-    /// c = (√ρ_L c_L + √ρ_R c_R)/(√ρ_L + √ρ_R), Z = ρ c.
+    /// The seed's C_RL, eq. (15) exactly as printed (Li et al. 2024):
+    /// Z = (c_R ρ_R √ρ_R + c_L ρ_L √ρ_L)/(√ρ_R + √ρ_L), the √ρ-weighted (Roe) mean of ρc.
     Roe,
+    /// Roe-averaged density times Roe-averaged sound speed: Z = √(ρ_L ρ_R)·(√ρ_L c_L + √ρ_R c_R)
+    /// /(√ρ_L + √ρ_R). Not the seed's eq. (15) (until 2026-12 this was wrongly called `Roe`);
+    /// equal to it for equal states, 0.41 against 0.91 for Sod's 8:1 jump.
+    RoeProduct,
 }
 
 /// How much numerical dissipation the interface pressure carries.
@@ -126,6 +130,10 @@ impl RiemannOptions {
             Impedance::MeanDensitySoundSpeed => 0.25 * (l.rho + r.rho) * (l.c + r.c),
             Impedance::Roe => {
                 let (sl, sr) = (l.rho.sqrt(), r.rho.sqrt());
+                (r.c * r.rho * sr + l.c * l.rho * sl) / (sr + sl)
+            }
+            Impedance::RoeProduct => {
+                let (sl, sr) = (l.rho.sqrt(), r.rho.sqrt());
                 sl * sr * (sl * l.c + sr * r.c) / (sl + sr)
             }
         }
@@ -162,7 +170,11 @@ mod tests {
 
     fn all_options() -> Vec<RiemannOptions> {
         let mut v = Vec::new();
-        for impedance in [Impedance::MeanDensitySoundSpeed, Impedance::Roe] {
+        for impedance in [
+            Impedance::MeanDensitySoundSpeed,
+            Impedance::Roe,
+            Impedance::RoeProduct,
+        ] {
             for dissipation in [Dissipation::Full, Dissipation::LowDissipation { eta: 3.0 }] {
                 v.push(RiemannOptions {
                     impedance,
@@ -172,6 +184,39 @@ mod tests {
             }
         }
         v
+    }
+
+    fn z(impedance: Impedance, l: (f32, f32), r: (f32, f32)) -> f64 {
+        let o = RiemannOptions {
+            impedance,
+            ..Default::default()
+        };
+        let side = |(rho, c)| SideState { rho, p: 0.0, c, u: 0.0 };
+        o.impedance(&side(l), &side(r)) as f64
+    }
+
+    /// Eq. (15) of the seed, C_RL = (c_R ρ_R √ρ_R + c_L ρ_L √ρ_L)/(√ρ_R + √ρ_L), against values
+    /// worked out by hand from the printed formula (to 7 digits).
+    #[test]
+    fn roe_impedance_is_the_seeds_eq_15() {
+        // Water pair: L ρ = 1000, c = 30; R ρ = 1021, c = 30.3.
+        //   √1000 = 31.62278, √1021 = 31.95309
+        //   (30.3·1021·31.95309 + 30·1000·31.62278)/(31.95309 + 31.62278)
+        //   = (988 510.4 + 948 683.3)/63.57587 = 30 470.58
+        let water = z(Impedance::Roe, (1000.0, 30.0), (1021.0, 30.3));
+        assert!((water - 30_470.58).abs() < 0.05, "water pair: {water}");
+        // Sod's states, γ = 1.4: L ρ = 1, p = 1, c = √1.4 = 1.183216; R ρ = 0.125, p = 0.1,
+        // c = √(1.4·0.1/0.125) = 1.058301.
+        //   (1.058301·0.125·0.3535534 + 1.183216·1·1)/(0.3535534 + 1) = 1.229987/1.353553 = 0.908709
+        let (cl, cr) = (1.183_216, 1.058_301);
+        let sod = z(Impedance::Roe, (1.0, cl), (0.125, cr));
+        assert!((sod - 0.908_709).abs() < 2e-6, "Sod: {sod}");
+        // The other Roe form is a different quantity: √0.125·(1.183216 + 0.3535534·1.058301)
+        // /1.353553 = 0.406794.
+        let product = z(Impedance::RoeProduct, (1.0, cl), (0.125, cr));
+        assert!((product - 0.406_794).abs() < 2e-6, "Roe product: {product}");
+        // And the seed's C_RL is symmetric in L and R, as an impedance must be.
+        assert_eq!(sod, z(Impedance::Roe, (0.125, cr), (1.0, cl)));
     }
 
     #[test]

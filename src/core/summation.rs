@@ -5,7 +5,9 @@
 
 use super::grid::NeighbourList;
 use super::kernel::Kernel;
-use super::particles::Particles;
+use super::particles::{Kind, Particles};
+use super::rates::wall_lift;
+use super::riemann::WallPressure;
 use super::scheme::Scheme;
 use rayon::prelude::*;
 
@@ -28,8 +30,15 @@ pub fn lattice_sigma<const D: usize>(kernel: &Kernel, dx: f32) -> f32 {
     (sum * (dx as f64).powi(D as i32)) as f32
 }
 
-/// ρ_i ← max(Σ_j m_j W_ij / σ_lattice, ρ0) for liquids, Σ_j m_j W_ij / σ_lattice for gases
-/// (the caller refreshes p and c).
+/// ρ_i ← max(ρ_sum, ρ0) for liquids, ρ_sum for gases (the caller refreshes p and c), where the
+/// wall particles in i's support carry i's own mirrored state, as in the pair loops: a wall
+/// particle j counts as fluid of density ρ_w = ρ_i + (p_w − p_i)/c_i² (the hydrostatic head
+/// between the two, see [`wall_lift`]), so
+///   ρ_i σ = m_i W_0 + Σ_fluid m_j W_ij + Σ_wall V_j ρ_i (1 + λ_j/c_i²) W_ij
+///   ⇒ ρ_i = (m_i W_0 + Σ_fluid m_j W_ij) / (σ − Σ_wall V_j (1 + λ_j/c_i²) W_ij).
+/// Taking the walls' own ρ0 instead halved the density excess of the first fluid layers of a
+/// column at rest (their pressure with it), and piled a gas up against a closed end at several
+/// times its density.
 pub fn reinitialise_density<const D: usize>(
     parts: &mut Particles<D>,
     list: &NeighbourList<D>,
@@ -44,24 +53,36 @@ pub fn reinitialise_density<const D: usize>(
     } else {
         scheme.eos.rho0
     };
-    let mut rho = std::mem::take(&mut parts.rho);
-    {
-        let parts_ref = &*parts;
-        let mass = &parts_ref.mass;
-        rho.par_iter_mut()
-            .enumerate()
-            .with_min_len(256)
-            .for_each(|(i, r)| {
-                if !parts_ref.kind[i].is_fluid() {
-                    return;
+    let clamped = scheme.riemann.wall_pressure == WallPressure::Clamped;
+    let old = &parts.rho;
+    let (mass, kind, c) = (&parts.mass, &parts.kind, &parts.c);
+    let rho: Vec<f32> = (0..parts.len())
+        .into_par_iter()
+        .with_min_len(256)
+        .map(|i| {
+            if !kind[i].is_fluid() {
+                return old[i];
+            }
+            let inv_c2 = 1.0 / (c[i] * c[i]);
+            let mut sum = mass[i] * w0;
+            let mut wall_weight = 0.0;
+            for pair in list.of(i) {
+                let j = pair.j as usize;
+                let w = kernel.value(pair.r);
+                match kind[j] {
+                    Kind::Fluid => sum += mass[j] * w,
+                    Kind::Boundary(owner) => {
+                        let lift = wall_lift(scheme, owner, pair);
+                        let lift = if clamped { lift.max(0.0) } else { lift };
+                        wall_weight += mass[j] / old[j] * (1.0 + lift * inv_c2) * w;
+                    }
                 }
-                let mut sum = mass[i] * w0;
-                for pair in list.of(i) {
-                    sum += mass[pair.j as usize] * kernel.value(pair.r);
-                }
-                *r = (sum / sigma).max(floor);
-            });
-    }
+            }
+            // The particle's own volume is in its support whatever the walls fill.
+            let own = mass[i] / old[i] * w0;
+            (sum / (sigma - wall_weight).max(own)).max(floor)
+        })
+        .collect();
     parts.rho = rho;
     list.pair_count() as u64
 }

@@ -6,6 +6,8 @@
 //! clipping plane), so the window needs only the 2D renderer.
 
 use super::panel::PLOTS_HEIGHT;
+pub use crate::draw::{Projector, colour_map, pad};
+use crate::draw::{Dot, FLUID, OBSTACLE, WALL, rgba8, splat};
 use crate::sandbox::{Frame, ParticleField, SimView};
 use crate::scene::ShapeSpec;
 use bevy::asset::RenderAssetUsages;
@@ -48,38 +50,6 @@ pub struct ColourRange {
     pub max: f32,
 }
 
-/// Maps world coordinates to the plane the 2D camera looks at.
-#[derive(Clone, Copy, Debug)]
-pub struct Projector {
-    dim: usize,
-    rot: Mat3,
-    center: Vec3,
-}
-
-impl Projector {
-    pub fn new(dim: usize, settings: &ViewSettings, center: Vec3) -> Self {
-        // z up in 3D scenes: yaw about z, then tilt about the screen's x axis.
-        let rot = Mat3::from_rotation_x(-std::f32::consts::FRAC_PI_2 + settings.pitch)
-            * Mat3::from_rotation_z(settings.yaw);
-        Projector { dim, rot, center }
-    }
-    /// Screen-plane position and depth (larger = nearer the viewer).
-    pub fn project(&self, p: [f32; 3]) -> (Vec2, f32) {
-        if self.dim < 3 {
-            return (Vec2::new(p[0], p[1]), 0.0);
-        }
-        let q = self.rot * (Vec3::from_array(p) - self.center);
-        (q.truncate(), q.z)
-    }
-    /// A screen-plane displacement as a world displacement (in the view plane, for dragging).
-    pub fn unproject_delta(&self, d: Vec2) -> Vec3 {
-        if self.dim < 3 {
-            return d.extend(0.0);
-        }
-        self.rot.transpose() * d.extend(0.0)
-    }
-}
-
 /// The projector for the current frame (tank centre as the orbit centre).
 pub fn projector_for(frame: &Frame, settings: &ViewSettings) -> Projector {
     let center = frame
@@ -95,50 +65,8 @@ pub fn projector_for(frame: &Frame, settings: &ViewSettings) -> Projector {
             _ => None,
         })
         .unwrap_or(Vec3::ZERO);
-    Projector::new(frame.dimension, settings, center)
+    Projector::new(frame.dimension, settings.yaw, settings.pitch, center)
 }
-
-pub fn pad(v: &[f64]) -> [f32; 3] {
-    let mut out = [0.0; 3];
-    for (o, x) in out.iter_mut().zip(v) {
-        *o = *x as f32;
-    }
-    out
-}
-
-/// A perceptually ordered colour map (viridis, 9 stops).
-#[allow(clippy::approx_constant)] // 0.318 is a viridis stop, not 1/π
-pub fn colour_map(t: f32) -> [f32; 3] {
-    const STOPS: [[f32; 3]; 9] = [
-        [0.267, 0.005, 0.329],
-        [0.283, 0.141, 0.458],
-        [0.254, 0.265, 0.530],
-        [0.207, 0.372, 0.553],
-        [0.164, 0.471, 0.558],
-        [0.128, 0.567, 0.551],
-        [0.135, 0.659, 0.518],
-        [0.478, 0.821, 0.318],
-        [0.993, 0.906, 0.144],
-    ];
-    let t = if t.is_finite() {
-        t.clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    let x = t * (STOPS.len() - 1) as f32;
-    let k = (x.floor() as usize).min(STOPS.len() - 2);
-    let f = x - k as f32;
-    let (a, b) = (STOPS[k], STOPS[k + 1]);
-    [
-        a[0] + f * (b[0] - a[0]),
-        a[1] + f * (b[1] - a[1]),
-        a[2] + f * (b[2] - a[2]),
-    ]
-}
-
-const WALL: [f32; 3] = [0.45, 0.45, 0.48];
-const OBSTACLE: [f32; 3] = [0.62, 0.42, 0.25];
-const FLUID: [f32; 3] = [0.20, 0.45, 0.85];
 
 #[derive(Resource)]
 struct ParticleImage {
@@ -314,73 +242,42 @@ fn draw_particles(
     *range_out = ColourRange { min: lo, max: hi };
 
     let area = view_area(window);
-    // A particle covers its spacing dx, at least one pixel.
-    let side = (frame.dx / map.scale).max(1.0);
-    let half = 0.5 * side;
     let tank_owner = frame.solids.first().filter(|s| s.tank).map(|_| 0u16);
-    // Each particle's pixel rectangle (clipped to the free area), depth and colour; the image
-    // then spans only their bounding box. A software rasteriser pays per covered pixel: a
+    let dots = frame
+        .pos
+        .iter()
+        .zip(&frame.owner)
+        .enumerate()
+        .filter(|&(_, (pos, owner))| {
+            (owner.is_none() || settings.show_boundary_particles)
+                && !settings
+                    .clip
+                    .is_some_and(|(axis, at)| frame.dimension == 3 && pos[axis] > at)
+        })
+        .map(|(i, (&pos, &owner))| {
+            let (q, mut z) = proj.project(pos);
+            if frame.dimension < 3 {
+                // Fluid in front of wall particles.
+                z = if owner.is_some() { 0.0 } else { 1.0 };
+            }
+            let rgb = match (owner, settings.field) {
+                (Some(o), _) if Some(o) == tank_owner => WALL,
+                (Some(_), _) => OBSTACLE,
+                (None, ParticleField::Kind) => FLUID,
+                (None, _) => colour_map((values[i] - lo) / (hi - lo)),
+            };
+            Dot {
+                centre: map.pixel(q),
+                depth: z,
+                rgba: rgba8(rgb),
+            }
+        });
+    // A particle covers its spacing dx. The image spans only the particles' bounding box: a
     // window-sized sprite cost ~23 ms of single-thread llvmpipe work per 1280x800 frame here, and
     // the box took the whole frame from 89 to 72 ms.
-    let mut splats: Vec<(IRect, f32, [u8; 4])> = Vec::with_capacity(frame.pos.len());
-    let mut bbox = IRect::EMPTY;
-    for (i, (&pos, &owner)) in frame.pos.iter().zip(&frame.owner).enumerate() {
-        if owner.is_some() && !settings.show_boundary_particles {
-            continue;
-        }
-        if let Some((axis, at)) = settings.clip
-            && frame.dimension == 3
-            && pos[axis] > at
-        {
-            continue;
-        }
-        let (q, mut z) = proj.project(pos);
-        if frame.dimension < 3 {
-            // Fluid in front of wall particles.
-            z = if owner.is_some() { 0.0 } else { 1.0 };
-        }
-        let c = map.pixel(q);
-        // Outward rounding: neighbours overlap by a pixel rather than leave gaps.
-        let (x0, y0) = ((c.x - half).floor() as i32, (c.y - half).floor() as i32);
-        let (x1, y1) = ((c.x + half).ceil() as i32, (c.y + half).ceil() as i32);
-        let r = IRect::new(x0, y0, x1.max(x0 + 1), y1.max(y0 + 1)).intersect(area);
-        if r.is_empty() {
-            continue;
-        }
-        let rgb = match (owner, settings.field) {
-            (Some(o), _) if Some(o) == tank_owner => WALL,
-            (Some(_), _) => OBSTACLE,
-            (None, ParticleField::Kind) => FLUID,
-            (None, _) => colour_map((values[i] - lo) / (hi - lo)),
-        };
-        let bytes = [
-            (rgb[0] * 255.0) as u8,
-            (rgb[1] * 255.0) as u8,
-            (rgb[2] * 255.0) as u8,
-            255,
-        ];
-        bbox = bbox.union(r);
-        splats.push((r, z, bytes));
-    }
-    if bbox.is_empty() {
-        // Nothing in view: a single transparent pixel.
-        bbox = IRect::new(area.min.x, area.min.y, area.min.x + 1, area.min.y + 1);
-    }
+    let raster = splat(dots, frame.dx / map.scale, area);
+    let (bbox, rgba) = (raster.bbox, raster.rgba);
     let (bw, bh) = (bbox.width() as usize, bbox.height() as usize);
-    let mut rgba = vec![0u8; 4 * bw * bh];
-    let mut depth = vec![f32::MIN; bw * bh];
-    for (r, z, bytes) in &splats {
-        for y in r.min.y..r.max.y {
-            let row = (y - bbox.min.y) as usize * bw;
-            for x in r.min.x..r.max.x {
-                let k = row + (x - bbox.min.x) as usize;
-                if *z >= depth[k] {
-                    depth[k] = *z;
-                    rgba[4 * k..4 * k + 4].copy_from_slice(bytes);
-                }
-            }
-        }
-    }
     if let Some(mut image) = images.get_mut(&target.handle) {
         let extent = Extent3d {
             width: bw as u32,

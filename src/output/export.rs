@@ -75,13 +75,15 @@ fn write_frame<const D: usize>(
     };
     let result = write_atomic(&settings.dir.join(&name), &bytes).and_then(|_| {
         log.frames.push((clock.time, name));
-        if settings.format == FrameFormat::Vtu {
-            write_atomic(
+        match settings.format {
+            FrameFormat::Vtu => write_atomic(
                 &settings.dir.join("particles.pvd"),
                 frames::pvd(&log.frames).as_bytes(),
-            )
-        } else {
-            Ok(())
+            ),
+            FrameFormat::Csv => write_atomic(
+                &settings.dir.join(frames::CSV_INDEX),
+                frames::csv_index(&log.frames).as_bytes(),
+            ),
         }
     });
     if let Err(e) = result {
@@ -93,6 +95,9 @@ fn write_frame<const D: usize>(
     log.next_frame = (clock.time / interval).floor() * interval + interval;
     timers.add(Stage::Diagnostics, t0);
 }
+
+/// The scene a run directory was made with, as RON.
+pub const RUN_SCENE: &str = "scene.ron";
 
 /// The run's `summary.json`.
 #[derive(Serialize, Clone, Debug)]
@@ -191,6 +196,10 @@ pub fn write_final_outputs<const D: usize>(
             s.as_bytes(),
         )?;
     }
+    // The scene as run (overrides applied), so a run directory explains itself and
+    // `sluice render` knows the geometry.
+    let scene = crate::scene::to_ron(&world.resource::<ActiveScene>().0);
+    write_atomic(&dir.join(RUN_SCENE), scene.as_bytes())?;
     let summary = summary::<D>(world, wall_time_s);
     let json = serde_json::to_string_pretty(&summary).expect("summary serialises");
     write_atomic(&dir.join("summary.json"), json.as_bytes())?;

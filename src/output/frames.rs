@@ -104,6 +104,18 @@ pub fn pvd(frames: &[(f64, String)]) -> String {
     s
 }
 
+/// The index of a CSV run's frames (what `particles.pvd` is to a VTU run).
+pub const CSV_INDEX: &str = "frames.csv";
+
+/// `time_s,file`, one row per frame.
+pub fn csv_index(frames: &[(f64, String)]) -> String {
+    let mut s = String::from("time_s,file\n");
+    for (t, file) in frames {
+        let _ = writeln!(s, "{t},{file}");
+    }
+    s
+}
+
 /// One CSV row per particle: kind, position, velocity, ρ, p (and e for gases).
 pub fn csv<const D: usize>(p: &Particles<D>, gas: bool) -> String {
     let mut s = String::from("kind,id,x,y,z,vx,vy,vz,density,pressure");

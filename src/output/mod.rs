@@ -5,5 +5,6 @@ pub mod checkpoint;
 pub mod export;
 pub mod files;
 pub mod frames;
+pub mod read;
 
 pub use export::{ExportPlugin, Summary, write_final_outputs};

@@ -426,13 +426,11 @@ pub fn build_particles<const D: usize>(s: &SceneSpec) -> (Particles<D>, Vec<Soli
                 (eos.density_for_pressure(p), p, 0.0)
             };
             let c = eos.sound_speed(rho, p);
-            // Mass from the block's density and its particles' share of the block's volume: a
-            // liquid particle holds ρ0·V whatever its compression.
-            let mass = if eos.is_gas() {
-                rho * block_volume
-            } else {
-                rho0 * block_volume
-            };
+            // Mass = the particle's initial density times its share of the block's volume, for
+            // liquids too: a particle compressed by the column above it holds ρ(p)·V. With ρ0·V
+            // a density summation over the uncompressed lattice would return ρ0 and wipe out
+            // the hydrostatic start (3904 Pa at the seed column's foot fell to ~40 Pa).
+            let mass = rho * block_volume;
             parts.push(Kind::Fluid, x, v, rho, p, c, e, mass);
         }
     }

@@ -23,7 +23,7 @@ pub(super) fn spheric(setup: &Setup) -> Result<CaseResult, String> {
     let dx = if setup.quick { 0.05 } else { 0.03 };
     let s = scene(
         setup,
-        "dam_break_obstacle_3d.ron",
+        "spheric_test2_3d.ron",
         &[format!("particle_spacing={dx}")],
     )?;
     let dx = s.particle_spacing;

@@ -20,7 +20,7 @@ pub(super) fn wall_noise(setup: &Setup) -> Result<CaseResult, String> {
     let mut noise = vec![];
     let (mut wall_s, mut particles_n, mut steps_n) = (0.0, 0, 0);
     for (scheme, label) in [
-        ("\"Riemann\"", "Riemann (low-dissipation limiter)"),
+        ("\"Riemann\"", "Riemann (the paper's scheme: full dissipation, C_RL)"),
         ("{\"Classic\":{\"alpha\":0.02}}", "Classic, α = 0.02"),
     ] {
         let s = scene(
