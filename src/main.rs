@@ -1,7 +1,7 @@
 //! The `sluice` binary.
 
 use clap::Parser;
-use sluice::cli::{Cli, Command, DEFAULT_SCENE, accuracy, bench, render, run, study, validate};
+use sluice::cli::{Cli, Command, DEFAULT_SCENE, accuracy, bench, render, run, seed, study, validate};
 
 fn main() {
     let cli = Cli::parse();
@@ -12,6 +12,7 @@ fn main() {
         Some(Command::Study(args)) => study::study(&args),
         Some(Command::Accuracy(args)) => accuracy::accuracy(&args),
         Some(Command::Render(args)) => render::render(&args),
+        Some(Command::Seed(args)) => seed::seed(&args),
         None => {
             // No arguments: the default scene in the window (headless in a build without one,
             // where, like `run`, it refuses to overwrite earlier results without --force).

@@ -126,12 +126,14 @@ fn foot_pressure_error<const D: usize>(name: &str, overrides: &[&str], until: f6
     worst
 }
 
-const NO_REINIT: &str = r#"effects=["Gravity","Viscosity","KernelCorrection"]"#;
+/// The seed scenes run without density reinitialisation (the paper prints none); this adds it.
+const WITH_REINIT: &str =
+    r#"effects=["Gravity","Viscosity","KernelCorrection","DensityReinitialisation"]"#;
 
 #[test]
 fn hydrostatic_start_is_kept_in_2d() {
     // H/dx = 40: advection step ≈ 1.2 ms, so 0.003 s is the first two to three steps.
-    for o in [&["particle_spacing=0.01"][..], &["particle_spacing=0.01", NO_REINIT]] {
+    for o in [&["particle_spacing=0.01"][..], &["particle_spacing=0.01", WITH_REINIT]] {
         let e = foot_pressure_error::<2>("dam_break_obstacle_2d.ron", o, 0.003);
         assert!(e < 0.02, "{o:?}: foot pressure off by {e} ρgH");
     }
@@ -141,7 +143,7 @@ fn hydrostatic_start_is_kept_in_2d() {
 fn hydrostatic_start_is_kept_in_3d() {
     // H/dx = 40 as in 2D (the shipped spacing). At H/dx = 20 the release wave, smeared over the
     // kernel support (0.05 m), reaches the foot within these steps.
-    for o in [&["particle_spacing=0.01"][..], &["particle_spacing=0.01", NO_REINIT]] {
+    for o in [&["particle_spacing=0.01"][..], &["particle_spacing=0.01", WITH_REINIT]] {
         let e = foot_pressure_error::<3>("dam_break_obstacle_3d.ron", o, 0.003);
         assert!(e < 0.02, "{o:?}: foot pressure off by {e} ρgH");
     }

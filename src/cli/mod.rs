@@ -1,9 +1,10 @@
-//! The `sluice` command line: `run`, `bench`, `validate`, `study`, `accuracy`, `render`.
+//! The `sluice` command line: `run`, `bench`, `validate`, `study`, `accuracy`, `render`, `seed`.
 
 pub mod accuracy;
 pub mod bench;
 pub mod render;
 pub mod run;
+pub mod seed;
 pub mod study;
 pub mod validate;
 
@@ -36,6 +37,8 @@ pub enum Command {
     /// Draw a finished run's frames as PNG snapshots (pressure, speed or density, colour bar,
     /// time and scale; 3D as a view and a mid-span slice).
     Render(render::RenderArgs),
+    /// Generate docs/seed.md: the seed paper's equations, cases, snapshots and claim, measured.
+    Seed(seed::SeedArgs),
 }
 
 /// The scene a bare `sluice` runs.

@@ -100,7 +100,7 @@ const MARGIN: u32 = 20;
 
 pub fn render(args: &RenderArgs) -> i32 {
     match run(args) {
-        Ok(()) => 0,
+        Ok(_) => 0,
         Err(e) => {
             eprintln!("error: {e}");
             2
@@ -108,7 +108,8 @@ pub fn render(args: &RenderArgs) -> i32 {
     }
 }
 
-fn run(args: &RenderArgs) -> Result<(), String> {
+/// Renders as `sluice render` does; the written images.
+pub fn run(args: &RenderArgs) -> Result<Vec<Rendered>, String> {
     if args.width < 300 {
         return Err(format!("--width {} is too small (at least 300)", args.width));
     }
@@ -243,7 +244,7 @@ fn run(args: &RenderArgs) -> Result<(), String> {
         index.range_from,
         out.join("render.json").display()
     );
-    Ok(())
+    Ok(index.images)
 }
 
 fn tank_centre(scene: &crate::scene::SceneSpec) -> Vec3 {

@@ -9,6 +9,7 @@ pub mod kernel;
 pub mod particles;
 pub mod periodic;
 pub mod rates;
+pub mod roughness;
 pub mod riemann;
 pub mod scheme;
 pub mod shifting;

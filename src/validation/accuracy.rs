@@ -284,7 +284,7 @@ fn reading(runs: &[Run]) -> String {
 }
 
 /// CPU model, core count, OS and date of this run.
-fn machine() -> String {
+pub fn machine() -> String {
     let cpu = std::fs::read_to_string("/proc/cpuinfo")
         .ok()
         .and_then(|s| {

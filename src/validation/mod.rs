@@ -5,6 +5,7 @@ pub mod accuracy;
 pub mod cases;
 pub mod plot;
 pub mod report;
+pub mod seed;
 pub mod study;
 
 /// One measured number, the tolerance it is held to, and why that tolerance.

@@ -1,0 +1,422 @@
+//! The seed paper's claim, measured: "smooth pressure and velocity, less oscillation at
+//! boundaries than traditional SPH" (Li et al. 2024, §3) as numbers for the paper's scheme, the
+//! low-dissipation limiter and classic WCSPH on the paper's two cases, with snapshots.
+//!
+//! Figures (each averaged over samples every ΔT = 0.05 of T = t·√(g/H) through the run):
+//! - pressure roughness: RMS over fluid particles of p_i minus the kernel-weighted mean of its
+//!   fluid neighbours' p, over ρgH (`core::roughness`; particles with under half a full
+//!   support of fluid neighbours — the free surface — left out);
+//! - velocity roughness: the same for |v_i − ⟨v⟩_i|, over √(gH);
+//! - obstacle-face noise: RMS of the obstacle-face probe's p/(ρgH) minus its ΔT = 0.2 moving
+//!   mean over 1.5 ≤ T ≤ T_end (the water reaches the obstacle at T ≈ 1.5), as `wall_noise`.
+
+use super::cases::series::high_frequency_rms;
+use crate::core::roughness::roughness;
+use crate::output::ExportPlugin;
+use crate::output::write_final_outputs;
+use crate::scene::{FrameFormat, SceneSpec, load_scene};
+use crate::sim::probes::scaled_series;
+use crate::sim::{SimClock, SimStatus, SphState, headless_app, run_headless};
+use serde::Serialize;
+use std::path::Path;
+use std::time::Instant;
+
+/// A scheme of the comparison, as scene overrides of the seed scenes (which run the paper's).
+pub struct Variant {
+    pub key: &'static str,
+    pub label: &'static str,
+    pub overrides: &'static [&'static str],
+}
+
+/// Classic WCSPH needs a density filter, as classic codes have (the Shepard filter of
+/// Colagrossi & Landrini 2003): without one the particle in the tank's corner is ejected and
+/// the run's guard trips (t = 0.03 s in 3D at H/dx = 20, 0.18 s in 2D at H/dx = 40). It gets
+/// density reinitialisation by summation once per advection step.
+const CLASSIC_FILTER: &str =
+    r#"effects=["Gravity","Viscosity","KernelCorrection","DensityReinitialisation"]"#;
+
+pub const VARIANTS: [Variant; 4] = [
+    Variant {
+        key: "paper",
+        label: "paper: Riemann, full dissipation, C_RL (eqs. 11-15)",
+        overrides: &[],
+    },
+    Variant {
+        key: "limiter",
+        label: "Riemann, Zhang et al. (2017) limiter, mean ρc",
+        overrides: &[
+            "riemann.impedance=MeanDensitySoundSpeed",
+            r#"riemann.dissipation={"LowDissipation":{"eta":3.0}}"#,
+        ],
+    },
+    Variant {
+        key: "classic_0.02",
+        label: "classic WCSPH, artificial viscosity α = 0.02, density filter",
+        overrides: &[r#"scheme={"Classic":{"alpha":0.02}}"#, CLASSIC_FILTER],
+    },
+    Variant {
+        key: "classic_0.1",
+        label: "classic WCSPH, artificial viscosity α = 0.1, density filter",
+        overrides: &[r#"scheme={"Classic":{"alpha":0.1}}"#, CLASSIC_FILTER],
+    },
+];
+
+/// One run of the comparison.
+#[derive(Serialize, Clone, Debug)]
+pub struct ClaimRow {
+    pub scheme: String,
+    pub dim: usize,
+    pub h_over_dx: f64,
+    pub particles: usize,
+    pub end_time_s: f64,
+    pub wall_s: f64,
+    /// Time-averaged pressure roughness / (ρgH).
+    pub pressure_roughness: f64,
+    /// Time-averaged velocity roughness / √(gH).
+    pub velocity_roughness: f64,
+    /// Obstacle-face noise, RMS p/(ρgH) about its ΔT = 0.2 mean.
+    pub face_noise: f64,
+    /// "finished" or why not.
+    pub status: String,
+}
+
+const H: f64 = 0.4;
+const G: f64 = 9.81;
+const RHO0: f64 = 1000.0;
+
+/// Runs one seed scene variant to `until`, sampling the roughness; with `frames`, writes VTU
+/// frames, probes and scene.ron there (for `sluice render`).
+pub fn measure(
+    root: &Path,
+    file: &str,
+    variant: &Variant,
+    dx: f64,
+    until: f64,
+    frames: Option<(&Path, f64)>,
+) -> Result<ClaimRow, String> {
+    let mut overrides: Vec<String> = variant.overrides.iter().map(|s| s.to_string()).collect();
+    overrides.push(format!("particle_spacing={dx}"));
+    if let Some((_, interval)) = frames {
+        overrides.push(format!("output.interval={interval}"));
+    }
+    let scene = load_scene(&root.join("scenes").join(file), &overrides).map_err(|e| e.to_string())?;
+    match scene.dimension {
+        2 => measure_dim::<2>(scene, variant, until, frames),
+        3 => measure_dim::<3>(scene, variant, until, frames),
+        d => Err(format!("the seed cases are 2D and 3D, not {d}D")),
+    }
+}
+
+fn measure_dim<const D: usize>(
+    scene: SceneSpec,
+    variant: &Variant,
+    until: f64,
+    frames: Option<(&Path, f64)>,
+) -> Result<ClaimRow, String> {
+    let t_scale = (G / H).sqrt();
+    let h_over_dx = H / scene.particle_spacing;
+    let dx = scene.particle_spacing as f32;
+    let start = Instant::now();
+    let mut app = headless_app(scene, None);
+    if let Some((dir, _)) = frames {
+        std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+        app.add_plugins(ExportPlugin::<D> {
+            dir: dir.to_owned(),
+            format: FrameFormat::Vtu,
+        });
+    }
+    // Half the fluid neighbours of a full lattice support: fewer means a free surface.
+    let min_neighbours = {
+        let st = app.world().resource::<SphState<D>>();
+        let r = st.scheme.kernel.support() / dx;
+        let full = match D {
+            2 => std::f32::consts::PI * r * r,
+            _ => 4.0 / 3.0 * std::f32::consts::PI * r * r * r,
+        };
+        (0.5 * full) as usize
+    };
+    let sample_dt = 0.05 / t_scale;
+    let mut next = 0.0;
+    let (mut sum_p, mut sum_v, mut samples) = (0.0, 0.0, 0usize);
+    let status = run_headless(&mut app, Some(until), |app| {
+        let t = app.world().resource::<SimClock>().time;
+        if t + 1e-12 < next {
+            return;
+        }
+        next += sample_dt;
+        let st = app.world().resource::<SphState<D>>();
+        let (p, v, n) = roughness(&st.particles, &st.neighbours, &st.scheme.kernel, min_neighbours);
+        if n > 0 {
+            sum_p += p;
+            sum_v += v;
+            samples += 1;
+        }
+    });
+    let wall_s = start.elapsed().as_secs_f64();
+    let status = match status {
+        SimStatus::Failed(m) => format!("failed: {m}"),
+        _ => "finished".into(),
+    };
+    if let Some((dir, _)) = frames {
+        write_final_outputs::<D>(app.world_mut(), dir, wall_s)
+            .map_err(|e| format!("{}: {e}", dir.display()))?;
+    }
+    let end = app.world().resource::<SimClock>().time;
+    let sim = scaled_series(app.world_mut(), "obstacle_face", t_scale, 1.0 / (RHO0 * G * H))
+        .ok_or("the seed scenes have an obstacle_face probe")?;
+    let face_noise = if end * t_scale > 1.7 {
+        high_frequency_rms(&sim, 1.5..=end * t_scale, 0.2)
+    } else {
+        f64::NAN
+    };
+    let particles = app.world().resource::<SphState<D>>().particles.len();
+    Ok(ClaimRow {
+        scheme: variant.key.into(),
+        dim: D,
+        h_over_dx,
+        particles,
+        end_time_s: end,
+        wall_s,
+        pressure_roughness: sum_p / samples.max(1) as f64 / (RHO0 * G * H),
+        velocity_roughness: sum_v / samples.max(1) as f64 / (G * H).sqrt(),
+        face_noise,
+        status,
+    })
+}
+
+/// Where each equation of the paper lives and what checks it.
+const EQUATIONS: &[(&str, &str, &str, &str)] = &[
+    ("(1)–(2)", "kernel approximation of f and ∇f", "realised through (3)–(4)", "—"),
+    ("(3)", "particle approximation f_i = Σ f_j W_ij m_j/ρ_j", "`src/core/summation.rs` (density by summation), `src/sim/probes.rs` (probe interpolation)", "`tests/seed.rs` hydrostatic start"),
+    ("(4)", "particle gradient Σ f_j ∇W_ij m_j/ρ_j", "`src/core/rates.rs` (pair loops)", "`tests/lattice_consistency.rs`"),
+    ("(5)", "the kernel tends to a Dirac δ (normalised)", "`src/core/kernel.rs`", "`kernels_integrate_to_one_and_derivative_matches_finite_difference`, `kernels_are_normalised_and_gradient_consistent_on_lattices`"),
+    ("(6)", "cubic spline, α_d = 1/h, 15/(7πh²), 3/(2πh³), support 2h", "`src/core/kernel.rs` (`KernelKind::CubicSpline`)", "same; `tests/seed.rs` (seed scenes use it)"),
+    ("(7)", "continuity (1/ρ)Dρ/Dt + ∇·v = 0", "discretised as (11)", "—"),
+    ("(8)", "momentum with ν∇²v and body force f", "(12) for −∇p/ρ; `src/core/viscosity.rs` (Morris et al. 1997 laminar term); gravity in `src/core/integrate.rs`", "`tests/hydrostatic.rs`, `tests/validation_quick.rs` (Taylor–Green decay rate)"),
+    ("(9)", "EOS p = (γ−1)ρe", "`src/core/eos.rs` (`IdealGas`); water uses the weakly compressible `Linear` p = c0²(ρ−ρ0) (the paper prints no liquid EOS or c0)", "`liquids_invert_and_gas_sound_speed_is_textbook`, `tests/sod_shock_tube.rs`"),
+    ("(10)", "sound speed c = √(γp/ρ)", "`src/core/eos.rs`", "same"),
+    ("(11)", "dρ_a/dt = 2ρ_a Σ_b (u_a − u*)·∇_aW_ab V_b, gradient renormalised", "`src/core/rates.rs` `continuity_rates` with B_a from `src/core/correction.rs` (effect `KernelCorrection`)", "`kernel_correction_reproduces_linear_gradients_in_the_interior`, `tests/seed.rs`"),
+    ("(12)", "du_a/dt = −2 Σ_b (p*/ρ_a) ∇_aW_ab V_b", "`src/core/rates.rs` `momentum_rates`", "`tests/hydrostatic.rs`"),
+    ("(13)", "u* = ½[u_L + u_R + (p_L − p_R)/C_RL]", "`src/core/riemann.rs` `RiemannOptions::solve`", "`equal_states_give_the_state_itself`, `swapping_sides_keeps_p_star_and_mirrors_u_star`"),
+    ("(14)", "p* = ½[p_L + p_R + C_RL(u_L − u_R)] (no limiter)", "`src/core/riemann.rs`, `Dissipation::Full`", "same; `tests/seed.rs` (seed scenes use it)"),
+    ("(15)", "C_RL = (c_Rρ_R√ρ_R + c_Lρ_L√ρ_L)/(√ρ_R + √ρ_L)", "`src/core/riemann.rs`, `Impedance::Roe`", "`roe_impedance_is_the_seeds_eq_15` (values worked by hand), `tests/seed.rs`"),
+];
+
+/// Resolutions and lengths of the comparison.
+struct Plan {
+    /// (scene file, spacings, end time, spacing of the snapshot runs, snapshot times)
+    cases: Vec<(&'static str, Vec<f64>, f64, f64, Vec<f64>)>,
+}
+
+fn plan(quick: bool) -> Plan {
+    if quick {
+        Plan {
+            cases: vec![
+                ("dam_break_obstacle_2d.ron", vec![0.02, 0.01], 0.4, 0.01, vec![0.2, 0.4]),
+                ("dam_break_obstacle_3d.ron", vec![0.04, 0.02], 0.45, 0.02, vec![0.4]),
+            ],
+        }
+    } else {
+        Plan {
+            cases: vec![
+                // H/dx = 50, 100, 200 (the paper's dx) to T ≈ 5.
+                ("dam_break_obstacle_2d.ron", vec![0.008, 0.004, 0.002], 1.0, 0.002, vec![0.2, 0.4, 0.6, 1.0]),
+                // H/dx = 20 and 40 to T ≈ 3: H/dx = 50 costs ~11 min per scheme and simulated
+                // second here (sluice bench --case seed_3d).
+                ("dam_break_obstacle_3d.ron", vec![0.02, 0.01], 0.6, 0.01, vec![0.3, 0.6]),
+            ],
+        }
+    }
+}
+
+/// Runs the comparison and writes `out/seed.md` with `out/seed/` (snapshots, claim.csv).
+/// Run directories go to `work`.
+pub fn write_seed_report(root: &Path, out: &Path, work: &Path, quick: bool) -> Result<(), String> {
+    let started = Instant::now();
+    let fig_dir = out.join("seed");
+    std::fs::create_dir_all(&fig_dir).map_err(|e| format!("{}: {e}", fig_dir.display()))?;
+    let mut rows: Vec<ClaimRow> = vec![];
+    let mut snapshots: Vec<(String, Vec<(String, f64, String, String)>)> = vec![];
+    for (file, spacings, until, snap_dx, times) in plan(quick).cases {
+        let mut shots = vec![];
+        for &dx in &spacings {
+            for v in &VARIANTS {
+                let snap = dx == snap_dx && (v.key == "paper" || v.key == "classic_0.02");
+                let dir = work.join(format!("{}_{}_dx{dx}", file.trim_end_matches(".ron"), v.key));
+                if snap {
+                    let _ = std::fs::remove_dir_all(&dir);
+                }
+                let frames = snap.then_some((dir.as_path(), 0.1));
+                eprintln!("seed: {file} {} dx = {dx} …", v.key);
+                let row = match measure(root, file, v, dx, until, frames) {
+                    Ok(r) => r,
+                    Err(e) => ClaimRow {
+                        scheme: v.key.into(),
+                        dim: 0,
+                        h_over_dx: H / dx,
+                        particles: 0,
+                        end_time_s: 0.0,
+                        wall_s: 0.0,
+                        pressure_roughness: f64::NAN,
+                        velocity_roughness: f64::NAN,
+                        face_noise: f64::NAN,
+                        status: e,
+                    },
+                };
+                eprintln!(
+                    "seed:   p {:.4} ρgH, v {:.4} √(gH), face noise {:.4}, {:.0} s ({})",
+                    row.pressure_roughness, row.velocity_roughness, row.face_noise, row.wall_s, row.status
+                );
+                rows.push(row);
+                if snap {
+                    for field in [crate::cli::render::Field::Pressure, crate::cli::render::Field::Speed] {
+                        let args = crate::cli::render::RenderArgs {
+                            run_dir: dir.clone(),
+                            field,
+                            times: times.clone(),
+                            range: Some(match field {
+                                crate::cli::render::Field::Pressure => vec![0.0, RHO0 * G * H],
+                                _ => vec![0.0, (2.0 * G * H).sqrt()],
+                            }),
+                            out: Some(dir.join("render")),
+                            width: 700,
+                            yaw: -35.0,
+                            pitch: 30.0,
+                        };
+                        for img in crate::cli::render::run(&args)? {
+                            let name = format!("{}_{}_{}", file.trim_end_matches(".ron"), v.key, img.file);
+                            std::fs::copy(dir.join("render").join(&img.file), fig_dir.join(&name))
+                                .map_err(|e| format!("copy {name}: {e}"))?;
+                            shots.push((v.key.to_string(), img.time, format!("{field:?}").to_lowercase(), format!("{}|{name}", img.view)));
+                        }
+                    }
+                }
+            }
+        }
+        snapshots.push((file.to_string(), shots));
+    }
+    let mut csv = String::from("scheme,dim,h_over_dx,particles,end_time_s,wall_s,pressure_roughness,velocity_roughness,face_noise,status\n");
+    for r in &rows {
+        csv.push_str(&format!(
+            "{},{},{},{},{},{:.2},{:.6},{:.6},{:.6},{}\n",
+            r.scheme, r.dim, r.h_over_dx, r.particles, r.end_time_s, r.wall_s,
+            r.pressure_roughness, r.velocity_roughness, r.face_noise, r.status.replace(',', ";")
+        ));
+    }
+    std::fs::write(fig_dir.join("claim.csv"), csv).map_err(|e| e.to_string())?;
+    let md = report_markdown(root, &rows, &snapshots, quick, started.elapsed().as_secs_f64())?;
+    std::fs::write(out.join("seed.md"), md).map_err(|e| e.to_string())?;
+    Ok(())
+}
+
+fn report_markdown(
+    root: &Path,
+    rows: &[ClaimRow],
+    snapshots: &[(String, Vec<(String, f64, String, String)>)],
+    quick: bool,
+    seconds: f64,
+) -> Result<String, String> {
+    use std::fmt::Write as _;
+    let mut s = String::new();
+    let command = if quick {
+        "cargo run --release -- seed --quick --out DIR"
+    } else {
+        "cargo run --release -- seed --out docs"
+    };
+    let _ = write!(
+        s,
+        "# The seed paper, reproduced\n\nGenerated by `{command}` ({:.0} min). Do not edit by hand: rerun the command.\n\n**Machine:** {}.\n\n",
+        seconds / 60.0,
+        super::accuracy::machine()
+    );
+    s.push_str("Li H., Huo Y., Sun Z., Zhang Y., Yu Y., Feng Y., Zhao G. (2024). 基于黎曼求解器的 SPH 算法及其应用 (An SPH algorithm based on a Riemann solver and its application). *智能计算机与应用* 14(8): 98–101. DOI 10.20169/j.issn.2095-2163.240816.\n\n");
+    s.push_str("The paper's scheme is the default of both seed scenes: `riemann: (impedance: Roe, dissipation: Full, wall_pressure: Extrapolated)` with `KernelCorrection` and the cubic spline. What the paper does not print, and Sluice therefore chose, is said in the scenes: h = 1.3 dx, c0 = 10√(2gH), a linear weakly compressible EOS for water, dummy-particle walls whose Riemann state mirrors the fluid's (pressure extrapolated hydrostatically), and no density reinitialisation (the paper prints none and its scheme is stable without it).\n\n## Equations, code and tests\n\n| eq. | what | where | checked by |\n|---|---|---|---|\n");
+    for (eq, what, code, test) in EQUATIONS {
+        let _ = writeln!(s, "| {eq} | {what} | {code} | {test} |");
+    }
+    s.push_str("\n## The cases\n\n");
+    for file in ["dam_break_obstacle_2d.ron", "dam_break_obstacle_3d.ron"] {
+        let scene = load_scene(&root.join("scenes").join(file), &[]).map_err(|e| e.to_string())?;
+        let text = std::fs::read_to_string(root.join("scenes").join(file)).map_err(|e| e.to_string())?;
+        let comment: Vec<&str> = text
+            .lines()
+            .take_while(|l| l.starts_with("//"))
+            .map(|l| l.trim_start_matches("//").trim())
+            .collect();
+        let tank = scene.tank.as_ref().map(|t| format!("{:?} .. {:?} m", t.min, t.max)).unwrap_or_default();
+        let block = &scene.fluid_blocks[0];
+        let _ = write!(
+            s,
+            "### `scenes/{file}`: {}\n\n{}\n\n| | |\n|---|---|\n| tank interior | {tank} |\n| water column | {:?} .. {:?} m |\n| obstacle | {:?} |\n| shipped spacing | {} m (the paper: 0.002 m) |\n\n",
+            scene.name,
+            comment.join(" "),
+            block.min,
+            block.max,
+            scene.obstacles.iter().map(|o| &o.shape).collect::<Vec<_>>(),
+            scene.particle_spacing
+        );
+    }
+    s.push_str("## Snapshots\n\nThe paper's scheme beside classic WCSPH (α = 0.02) at the same times, from the same run directories as the claim table; colour ranges fixed at 0..ρgH for pressure and 0..√(2gH) for speed (`sluice render`). 3D: a camera view (tank walls left out) and the mid-span slice.\n\n");
+    for (file, shots) in snapshots {
+        let _ = writeln!(s, "### {file}\n");
+        let mut keys: Vec<(String, String, String)> = vec![];
+        for (_, t, field, view) in shots {
+            let v = view.split('|').next().unwrap_or("").to_string();
+            let k = (format!("{t:.3}"), field.clone(), v);
+            if !keys.contains(&k) {
+                keys.push(k);
+            }
+        }
+        s.push_str("| t [s] | field | view | paper's scheme | classic WCSPH, α = 0.02 |\n|---|---|---|---|---|\n");
+        for (t, field, view) in keys {
+            let find = |scheme: &str| {
+                shots
+                    .iter()
+                    .find(|(k, tt, f, v)| k == scheme && format!("{tt:.3}") == t && f == &field && v.starts_with(&format!("{view}|")))
+                    .map(|(_, _, _, v)| format!("![](seed/{})", v.split('|').nth(1).unwrap_or("")))
+                    .unwrap_or_else(|| "—".into())
+            };
+            let _ = writeln!(s, "| {t} | {field} | {view} | {} | {} |", find("paper"), find("classic_0.02"));
+        }
+        s.push('\n');
+    }
+    s.push_str("## The claim, measured\n\n\"Smooth pressure and velocity distributions, and less of traditional SPH's pressure and velocity oscillation at boundaries\" (§3; nothing is quantified in the paper). Figures, each averaged over samples every ΔT = 0.05 (T = t√(g/H)) of the whole run: **p roughness** = RMS over fluid particles (free surface left out) of p_i minus the kernel-weighted mean of its fluid neighbours' pressure, / ρgH; **v roughness** the same for the velocity, / √(gH); **face noise** = RMS of the obstacle-face probe p/(ρgH) about its ΔT = 0.2 moving mean over 1.5 ≤ T ≤ T_end (the wall oscillation the paper speaks of). \"Traditional SPH\" is classic WCSPH with Monaghan's artificial viscosity at α = 0.02 and α = 0.1 and a density filter (summation once per advection step: without one, classic SPH ejects the particle in the tank's corner and the run stops at t = 0.03 s in 3D), no density diffusion; same walls, kernel, c0 and time step. Raw numbers: [seed/claim.csv](seed/claim.csv).\n\n| case | H/dx | scheme | particles | T_end | p roughness | v roughness | face noise | wall s | status |\n|---|---|---|---|---|---|---|---|---|---|\n");
+    let t_scale = (G / H).sqrt();
+    for r in rows {
+        let label = VARIANTS.iter().find(|v| v.key == r.scheme).map(|v| v.label).unwrap_or("?");
+        let _ = writeln!(
+            s,
+            "| {}D | {:.0} | {label} | {} | {:.2} | {:.4} | {:.4} | {:.4} | {:.0} | {} |",
+            r.dim, r.h_over_dx, r.particles, r.end_time_s * t_scale, r.pressure_roughness, r.velocity_roughness, r.face_noise, r.wall_s, r.status
+        );
+    }
+    s.push_str("\n### Reading (computed from the table)\n\nRatios of the paper's scheme to each classic run at the same case and resolution (below 1: the paper's scheme is smoother; the bar for \"clearly smoother\" is 0.6).\n\n| case | H/dx | vs | p roughness | v roughness | face noise |\n|---|---|---|---|---|---|\n");
+    let mut verdicts = vec![];
+    for r in rows.iter().filter(|r| r.scheme == "paper") {
+        for other in ["classic_0.02", "classic_0.1", "limiter"] {
+            if let Some(o) = rows.iter().find(|o| o.scheme == other && o.dim == r.dim && o.h_over_dx == r.h_over_dx) {
+                let ratio = |a: f64, b: f64| a / b;
+                let (p, v, f) = (
+                    ratio(r.pressure_roughness, o.pressure_roughness),
+                    ratio(r.velocity_roughness, o.velocity_roughness),
+                    ratio(r.face_noise, o.face_noise),
+                );
+                let _ = writeln!(s, "| {}D | {:.0} | {other} | {p:.2} | {v:.2} | {f:.2} |", r.dim, r.h_over_dx);
+                if other.starts_with("classic") {
+                    verdicts.push((r.dim, r.h_over_dx, other, p, v, f));
+                }
+            }
+        }
+    }
+    s.push('\n');
+    for (dim, hdx, other, p, v, f) in verdicts {
+        let word = |x: f64| if x < 0.6 { "clearly smoother" } else if x < 1.0 { "smoother, but not by the 0.6 bar" } else { "NOT smoother" };
+        let _ = writeln!(
+            s,
+            "- {dim}D, H/dx = {hdx:.0}, against {other}: pressure {} ({p:.2}), velocity {} ({v:.2}), obstacle face {} ({f:.2}).",
+            word(p), word(v), word(f)
+        );
+    }
+    s.push('\n');
+    Ok(s)
+}
