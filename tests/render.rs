@@ -44,6 +44,16 @@ fn read_png(path: &Path) -> (usize, usize, Vec<[u8; 3]>) {
     (info.width as usize, info.height as usize, px)
 }
 
+/// A pixel box [x0, y0, x1, y1] that render.json gives for an image.
+fn pixel_box(img: &serde_json::Value, key: &str) -> Vec<usize> {
+    img[key]
+        .as_array()
+        .unwrap_or_else(|| panic!("{img}: no {key}"))
+        .iter()
+        .map(|v| v.as_u64().unwrap() as usize)
+        .collect()
+}
+
 /// Runs the scene briefly, renders it with a fixed range and checks every image.
 fn check(scene: &str, spacing: &str, format: &str, views: &[&str]) {
     let layers = (0.4 / spacing.parse::<f64>().unwrap()).round() as usize;
@@ -67,12 +77,7 @@ fn check(scene: &str, spacing: &str, format: &str, views: &[&str]) {
     for img in images {
         assert!(views.contains(&img["view"].as_str().unwrap()), "{img}");
         let (w, _, px) = read_png(&out.join(img["file"].as_str().unwrap()));
-        let plot: Vec<usize> = img["plot"]
-            .as_array()
-            .unwrap()
-            .iter()
-            .map(|v| v.as_u64().unwrap() as usize)
-            .collect();
+        let plot = pixel_box(img, "plot");
         // Colours of the particle area only (the colour bar alone has hundreds).
         let mut colours: Vec<[u8; 3]> = (plot[1]..plot[3])
             .flat_map(|y| (plot[0]..plot[2]).map(move |x| (x, y)))
@@ -85,12 +90,7 @@ fn check(scene: &str, spacing: &str, format: &str, views: &[&str]) {
             "{img}: only {} colours for {layers} layers",
             colours.len()
         );
-        let bar: Vec<usize> = img["colour_bar"]
-            .as_array()
-            .unwrap()
-            .iter()
-            .map(|v| v.as_u64().unwrap() as usize)
-            .collect();
+        let bar = pixel_box(img, "colour_bar");
         let at = |x: usize, y: usize| px[y * w + x];
         let mid = (bar[0] + bar[2]) / 2;
         let (top, bottom) = (rgba8(colour_map(1.0)), rgba8(colour_map(0.0)));

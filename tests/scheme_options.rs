@@ -3,11 +3,13 @@
 //! full), wall pressure (clamped, extrapolated) and equations of state (linear, Tait γ = 7).
 //! Each variant runs Martin & Moyce's column at a/dx = 20 to T = 2 and must stay finite (the
 //! guard), keep |ρ−ρ0|/ρ0 below 3·U_ref/c0 = 0.3, and put the front within 20% of the table at
-//! T = 1.98 (the baseline is 4.5% ahead there at this resolution).
+//! T = 1.98 (the baseline is 10.8 % ahead there at this resolution since the column keeps its
+//! hydrostatic start; 4.5 % when density reinitialisation reset it).
 //!
 //! Full Riemann dissipation is the exception, and the test pins it: Z̃ = ρc on every pair acts
 //! like a strong artificial viscosity, and against the mirrored wall state it also drags the flow
-//! along the floor, so its front lags (measured −29% at T = 1.98). That is the seed paper's case
+//! along the floor, so its front lags (measured −13.8 % at T = 1.98; −29 % before the hydrostatic
+//! start was kept). That is the seed paper's case
 //! for the low-dissipation limiter, measured rather than asserted.
 
 mod common;

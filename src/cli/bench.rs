@@ -258,6 +258,29 @@ fn extrapolate(name: &str, scene: &SceneSpec, coarse: &Record, coarse_dx: f64) -
     }
 }
 
+fn print_row(r: &Record) {
+    println!(
+        "{:<24} {:>3} {:>9} {:>8} {:>8.4} {:>8.2} {:>12.2} {:>9.1} {:>6.1} {:>6.1} {:>9} {:>8}{}",
+        r.case,
+        r.dim,
+        r.particles,
+        r.steps,
+        r.simulated_s,
+        r.wall_s,
+        r.particle_steps_per_s / 1e6,
+        r.wall_s_per_sim_s,
+        100.0 * r.stage_share["sync"],
+        100.0 * r.stage_share["bin"],
+        r.surge_front_max_error
+            .map(|e| format!("{:.1}", 100.0 * e))
+            .unwrap_or_else(|| "-".into()),
+        r.bytes_per_particle
+            .map(|b| format!("{b:.0}"))
+            .unwrap_or_else(|| "-".into()),
+        if r.extrapolated { "  (extrapolated)" } else { "" }
+    );
+}
+
 pub fn bench(args: &BenchArgs) -> i32 {
     let mut records: Vec<Record> = Vec::new();
     println!(
@@ -303,6 +326,11 @@ pub fn bench(args: &BenchArgs) -> i32 {
                 * projected.particles as f64;
             let fits = available_bytes().is_some_and(|a| need < 0.75 * a);
             if fits {
+                // Both: the projection from the coarser spacing, and the measurement it predicts.
+                let mut projected = projected;
+                projected.case = format!("{name}_projected");
+                print_row(&projected);
+                records.push(projected);
                 measure::<3>(name, scene, args.steps, length, args.threads)
             } else {
                 eprintln!(
@@ -318,26 +346,7 @@ pub fn bench(args: &BenchArgs) -> i32 {
                 _ => measure::<3>(name, scene, args.steps, length, args.threads),
             }
         };
-        println!(
-            "{:<24} {:>3} {:>9} {:>8} {:>8.4} {:>8.2} {:>12.2} {:>9.1} {:>6.1} {:>6.1} {:>9} {:>8}{}",
-            r.case,
-            r.dim,
-            r.particles,
-            r.steps,
-            r.simulated_s,
-            r.wall_s,
-            r.particle_steps_per_s / 1e6,
-            r.wall_s_per_sim_s,
-            100.0 * r.stage_share["sync"],
-            100.0 * r.stage_share["bin"],
-            r.surge_front_max_error
-                .map(|e| format!("{:.1}", 100.0 * e))
-                .unwrap_or_else(|| "-".into()),
-            r.bytes_per_particle
-                .map(|b| format!("{b:.0}"))
-                .unwrap_or_else(|| "-".into()),
-            if r.extrapolated { "  (extrapolated)" } else { "" }
-        );
+        print_row(&r);
         records.push(r);
     }
     if let Some(path) = &args.json {

@@ -93,7 +93,7 @@ struct Index {
     images: Vec<Rendered>,
 }
 
-const TOP: u32 = 50;
+const TOP: u32 = 56;
 const BOTTOM: u32 = 60;
 const BAR_SPACE: u32 = 170;
 const MARGIN: u32 = 20;
@@ -207,14 +207,14 @@ pub fn run(args: &RenderArgs) -> Result<Vec<Rendered>, String> {
                 tank: scene.tank.as_ref().map(|_| 0),
             };
             let title = format!(
-                "{} — {} — t = {t:.3} s{}",
-                scene.name,
+                "{} — t = {t:.3} s{}\n{}",
                 format!("{:?}", args.field).to_lowercase(),
                 match view {
                     "view" => format!(" (yaw {:.0}°, pitch {:.0}°)", args.yaw, args.pitch),
                     "slice" => format!(" (mid-span slice y = {:.3} m)", centre.y),
                     _ => String::new(),
-                }
+                },
+                scene.name,
             );
             let (bar, plot) = draw_png(&path, args.width, &picture, &title, args.field.unit())?;
             println!("t = {t:.4} s → {}", path.display());
@@ -357,7 +357,10 @@ fn draw_png(
     let text = |s: &str, x: i32, y: i32, size: i32| {
         root.draw_text(s, &("sans-serif", size).into_font().color(&BLACK), (x, y))
     };
-    text(title, MARGIN as i32, 14, 18).map_err(e)?;
+    // Two lines, so a long scene name never pushes the time out of a narrow image.
+    let (what, scene_name) = title.split_once('\n').unwrap_or((title, ""));
+    text(what, MARGIN as i32, 8, 18).map_err(e)?;
+    text(scene_name, MARGIN as i32, 30, 13).map_err(e)?;
     // Colour bar: hi at the top, lo at the bottom.
     let (bx0, by0) = (MARGIN + plot_w + 40, TOP + 10);
     let (bx1, by1) = (bx0 + 28, TOP + plot_h.min(420) - 10);

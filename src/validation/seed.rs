@@ -32,7 +32,7 @@ pub struct Variant {
 /// Colagrossi & Landrini 2003): without one the particle in the tank's corner is ejected and
 /// the run's guard trips (t = 0.03 s in 3D at H/dx = 20, 0.18 s in 2D at H/dx = 40). It gets
 /// density reinitialisation by summation once per advection step.
-const CLASSIC_FILTER: &str =
+pub const CLASSIC_FILTER: &str =
     r#"effects=["Gravity","Viscosity","KernelCorrection","DensityReinitialisation"]"#;
 
 pub const VARIANTS: [Variant; 4] = [
@@ -403,20 +403,30 @@ fn report_markdown(
                 );
                 let _ = writeln!(s, "| {}D | {:.0} | {other} | {p:.2} | {v:.2} | {f:.2} |", r.dim, r.h_over_dx);
                 if other.starts_with("classic") {
-                    verdicts.push((r.dim, r.h_over_dx, other, p, v, f));
+                    let stopped = (o.status != "finished").then(|| o.end_time_s * (G / H).sqrt());
+                    verdicts.push((r.dim, r.h_over_dx, other, p, v, f, stopped));
                 }
             }
         }
     }
     s.push('\n');
-    for (dim, hdx, other, p, v, f) in verdicts {
+    for (dim, hdx, other, p, v, f, stopped) in verdicts {
         let word = |x: f64| if x < 0.6 { "clearly smoother" } else if x < 1.0 { "smoother, but not by the 0.6 bar" } else { "NOT smoother" };
         let _ = writeln!(
             s,
-            "- {dim}D, H/dx = {hdx:.0}, against {other}: pressure {} ({p:.2}), velocity {} ({v:.2}), obstacle face {} ({f:.2}).",
-            word(p), word(v), word(f)
+            "- {dim}D, H/dx = {hdx:.0}, against {other}: pressure {} ({p:.2}), velocity {} ({v:.2}), obstacle face {} ({f:.2}){}.",
+            word(p),
+            word(v),
+            word(f),
+            stopped
+                .map(|t| format!("; {other} was stopped by its guard at T = {t:.2}, so it is compared over its shorter run"))
+                .unwrap_or_default()
         );
     }
     s.push('\n');
+    s.push_str(COST);
     Ok(s)
 }
+
+/// A reading the numbers above cannot give by themselves (measured elsewhere, cited).
+const COST: &str = "What the smoothness costs: the paper's full dissipation (Z̃ = C_RL on every pair, approaching or separating) acts like a strong artificial viscosity. Smooth here partly means damped: on Martin & Moyce's column at a/dx = 20 its surge front lags the table by 13.8 % at T = 1.98 where the limiter leads by 10.8 % (`tests/scheme_options.rs`, measured with the hydrostatic start kept), and the limiter's pressure is 3–4× rougher than the paper's yet 5–10× smoother than classic SPH's. The guard stops classic α = 0.02 at H/dx = 100 and 200, and α = 0.1 at H/dx = 200, at the far wall or the obstacle when the run-up falls back (density 1.31 ρ0); both Riemann schemes run every case to its end.\n";

@@ -19,15 +19,23 @@ pub(super) fn wall_noise(setup: &Setup) -> Result<CaseResult, String> {
     let mut curves = vec![];
     let mut noise = vec![];
     let (mut wall_s, mut particles_n, mut steps_n) = (0.0, 0, 0);
-    for (scheme, label) in [
-        ("\"Riemann\"", "Riemann (the paper's scheme: full dissipation, C_RL)"),
-        ("{\"Classic\":{\"alpha\":0.02}}", "Classic, α = 0.02"),
+    // Classic gets the density filter it needs here (see validation::seed::VARIANTS); the
+    // paper's scheme runs as its scene does, without one.
+    for (scheme, label, extra) in [
+        (
+            "\"Riemann\"",
+            "Riemann (the paper's scheme: full dissipation, C_RL)",
+            None,
+        ),
+        (
+            "{\"Classic\":{\"alpha\":0.02}}",
+            "Classic, α = 0.02, density filter",
+            Some(crate::validation::seed::CLASSIC_FILTER),
+        ),
     ] {
-        let s = scene(
-            setup,
-            "dam_break_obstacle_2d.ron",
-            &[format!("particle_spacing={dx}"), format!("scheme={scheme}")],
-        )?;
+        let mut own = vec![format!("particle_spacing={dx}"), format!("scheme={scheme}")];
+        own.extend(extra.map(String::from));
+        let s = scene(setup, "dam_break_obstacle_2d.ron", &own)?;
         let (mut app, wall) = run(s, Some(5.0 / t_scale))?;
         let sim = scaled_series(app.world_mut(), "obstacle_face", t_scale, p_scale)
             .ok_or("no obstacle_face probe")?;
