@@ -57,6 +57,21 @@ pub(super) fn run(scene: SceneSpec, until: Option<f64>) -> Result<(App, f64), St
     }
 }
 
+/// Runs `scene` to `until` or until its guard stops it; the app, the wall time and why it
+/// stopped early, if it did.
+pub(super) fn run_to_the_end_or_failure(
+    scene: SceneSpec,
+    until: Option<f64>,
+) -> (App, f64, Option<String>) {
+    let t0 = Instant::now();
+    let mut app = headless_app(scene, None);
+    let failed = match run_headless(&mut app, until, |_| {}) {
+        SimStatus::Failed(m) => Some(m),
+        _ => None,
+    };
+    (app, t0.elapsed().as_secs_f64(), failed)
+}
+
 pub(super) fn particles<const D: usize>(app: &App) -> usize {
     app.world().resource::<SphState<D>>().particles.len()
 }

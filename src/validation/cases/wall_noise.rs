@@ -18,6 +18,7 @@ pub(super) fn wall_noise(setup: &Setup) -> Result<CaseResult, String> {
     let p_scale = 1.0 / (1000.0 * 9.81 * h);
     let mut curves = vec![];
     let mut noise = vec![];
+    let mut stopped: Vec<String> = vec![];
     let (mut wall_s, mut particles_n, mut steps_n) = (0.0, 0, 0);
     // Classic gets the density filter it needs here (see validation::seed::VARIANTS); the
     // paper's scheme runs as its scene does, without one.
@@ -36,10 +37,17 @@ pub(super) fn wall_noise(setup: &Setup) -> Result<CaseResult, String> {
         let mut own = vec![format!("particle_spacing={dx}"), format!("scheme={scheme}")];
         own.extend(extra.map(String::from));
         let s = scene(setup, "dam_break_obstacle_2d.ron", &own)?;
-        let (mut app, wall) = run(s, Some(5.0 / t_scale))?;
+        // A run its guard stops is compared over the part it ran (classic SPH blows up at the
+        // far wall at H/dx = 100 when the run-up falls back), and the title says so.
+        let (mut app, wall, failed) = run_to_the_end_or_failure(s, Some(5.0 / t_scale));
         let sim = scaled_series(app.world_mut(), "obstacle_face", t_scale, p_scale)
             .ok_or("no obstacle_face probe")?;
-        noise.push(high_frequency_rms(&sim, WINDOW, WIDTH));
+        if failed.is_some() {
+            let t = sim.last().map(|p| p.0).unwrap_or(0.0);
+            stopped.push(format!("{label} stopped by its guard at T = {t:.2}"));
+        }
+        let end = sim.last().map(|p| p.0).unwrap_or(0.0).min(*WINDOW.end());
+        noise.push(high_frequency_rms(&sim, *WINDOW.start()..=end, WIDTH));
         curves.push(Curve::simulated(label, sim));
         wall_s += wall;
         particles_n = particles::<2>(&app);
@@ -49,8 +57,13 @@ pub(super) fn wall_noise(setup: &Setup) -> Result<CaseResult, String> {
     Ok(CaseResult {
         id: "wall_noise",
         title: format!(
-            "Obstacle-face pressure, obstacle dam break, H/dx = {:.0}: noise {riemann:.3} (Riemann) vs {classic:.3} (Classic)",
-            h / dx
+            "Obstacle-face pressure, obstacle dam break, H/dx = {:.0}: noise {riemann:.3} (Riemann) vs {classic:.3} (Classic){}",
+            h / dx,
+            if stopped.is_empty() {
+                String::new()
+            } else {
+                format!(" ({})", stopped.join("; "))
+            }
         ),
         reference: "the two schemes against each other at the same resolution; noise = RMS of p/(ρgH) minus its ΔT = 0.2 moving average, 1.5 ≤ T ≤ 5".into(),
         x_label: "T = t·√(g/H)".into(),
