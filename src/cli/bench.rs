@@ -47,7 +47,8 @@ pub struct Record {
     /// Largest |Z − Z_MM|/Z_MM for T ≤ 2.5 (time-to-solution cases only).
     pub surge_front_max_error: Option<f64>,
     /// Resident memory the case added (VmRSS after its steps minus before its app was built),
-    /// per particle [bytes].
+    /// per particle [bytes]; None when it did not grow (memory freed by an earlier, larger case
+    /// was reused), so run cases in increasing size to read it.
     pub bytes_per_particle: Option<f64>,
     /// True when the figures are projected from a smaller run rather than measured.
     pub extrapolated: bool,
@@ -223,9 +224,11 @@ fn measure<const D: usize>(
             .collect(),
         simulated_s: c1.time - c0.time,
         surge_front_max_error,
+        // No growth means the case reused memory a larger case before it freed: unknown, not 0.
         bytes_per_particle: rss0
             .zip(rss1)
-            .map(|(a, b)| (b - a).max(0.0) / particles as f64),
+            .filter(|(a, b)| b > a)
+            .map(|(a, b)| (b - a) / particles as f64),
         extrapolated: false,
     }
 }
