@@ -1,8 +1,10 @@
 //! Contract: hard cases stay numerically stable. Every scene in `scenes/hard/` runs to its end
 //! time and keeps, at every advection step or at the end as marked:
 //! - `Finite`: every particle value finite (every step);
-//! - `NoPenetration`: no fluid particle more than dx/2 inside a wall or obstacle (end) — a fluid
-//!   particle sits dx/2 from a face at rest, so this allows it to touch the face, not to cross it;
+//! - `NoPenetration`: the walls' physics, not the put-back net behind it, keeps the fluid out:
+//!   the net (`keep_fluid_out_of_solids`, every sub-step) found a fluid particle past a face at
+//!   most once per 10⁵ fluid particle-steps (counted before it acts; the bound of
+//!   tests/no_penetration.rs). A position check after the net could not fail;
 //! - `NoneLost`: every fluid particle still inside the tank (end): the count is conserved;
 //! - `Density` (liquids): max |ρ−ρ0|/ρ0 ≤ U/c0 (every step). The bound is the water-hammer limit:
 //!   an impact at the reference speed U raises the pressure by at most ρ0·c0·U, i.e. the density by
@@ -40,7 +42,8 @@ enum Check {
 struct Outcome {
     failed: Vec<Check>,
     status: String,
-    max_penetration_dx: f64,
+    /// Put-backs per fluid particle-step.
+    put_back_rate: f64,
     lost: usize,
     max_density_deviation: f64,
     density_bound: f64,
@@ -106,13 +109,11 @@ fn run_case<const D: usize>(
     let st = app.world().resource::<SphState<D>>();
     let p = &st.particles;
     let tank = scene.tank.as_ref().expect("hard cases have a tank");
+    let clock = app.world().resource::<sluice::sim::SimClock>();
+    out.put_back_rate = clock.wall_put_backs as f64 / clock.fluid_particle_steps.max(1) as f64;
     for i in 0..p.len() {
         if p.kind[i] != Kind::Fluid {
             continue;
-        }
-        for (k, s) in st.solids.iter().enumerate() {
-            let depth = s.penetration(p.pos[i], st.solid_offsets[k]) / st.dx;
-            out.max_penetration_dx = out.max_penetration_dx.max(depth as f64);
         }
         let inside = (0..D).all(|k| {
             let x = p.pos[i][k] as f64;
@@ -121,7 +122,7 @@ fn run_case<const D: usize>(
         });
         out.lost += !inside as usize;
     }
-    if out.max_penetration_dx > 0.5 {
+    if out.put_back_rate > 1e-5 {
         out.failed.push(Check::NoPenetration);
     }
     if out.lost > 0 {
@@ -158,6 +159,23 @@ fn hard_case<const D: usize>(
     );
 }
 
+/// KNOWN FAIL (pinned, both schemes): the put-back net catches fluid past a face more often than
+/// once per 10⁵ fluid particle-steps in these cases. Measured 2026-12-15, Riemann / Classic:
+/// coarse_dam_break 6.4e-3 / 1.2e-3, thin_plate 3.8e-3 / 2.0e-3, spheric_3d_coarse 4.3e-4 /
+/// 1.0e-3, fast_jet 3.3e-4 / 5.5e-4, obstacle_dam_break_3s 8.6e-5 / 1.2e-4; still water, the
+/// disordered start, the moving cylinder and the gas tube need it never. Until this session the
+/// check measured positions after the net and could not see it. Cause (not yet fixed): the wall
+/// repels only through the pair pressure p* = ½(p_i + p_w) + ½Z(U_L − U_R); a thin, fast layer
+/// at a face has p ≈ 0, so nothing but the dissipative velocity term resists gravity or
+/// inertia pressing it on, and at r < 0.87 dx the cubic spline's gradient weakens further.
+const PUT_BACK_KNOWN: [&str; 5] = [
+    "coarse_dam_break.ron",
+    "thin_plate.ron",
+    "spheric_3d_coarse.ron",
+    "fast_jet.ron",
+    "obstacle_dam_break_3s.ron",
+];
+
 /// As `hard_case`, with the density bound raised to `overshoot`·U/c0 (a case that states why),
 /// and `riemann_fails`: checks the Riemann scheme is known to fail, each with its reason where
 /// the case is called — pinned, so that a fix shows up as a changed list, and reported in
@@ -185,11 +203,18 @@ fn hard_case_with_overshoot<const D: usize>(
         case,
     );
     eprintln!("{file}\n  Riemann: {riemann:?}\n  Classic: {classic:?}");
+    let mut riemann_fails = riemann_fails.to_vec();
+    let mut classic_fails = classic_fails.to_vec();
+    if PUT_BACK_KNOWN.contains(&file) {
+        riemann_fails.push(Check::NoPenetration);
+        classic_fails.push(Check::NoPenetration);
+    }
+    riemann_fails.sort();
     assert_eq!(
         riemann.failed, riemann_fails,
         "{file}: Riemann's failures changed (known: {riemann_fails:?}): {riemann:?}"
     );
-    let mut expected = classic_fails.to_vec();
+    let mut expected = classic_fails;
     expected.sort();
     assert_eq!(
         classic.failed, expected,

@@ -2,7 +2,11 @@
 //! front: kernels (cubic spline, Wendland C2), impedance (mean ρc, the seed's C_RL `Roe`, `RoeProduct`), dissipation (limiter,
 //! full), wall pressure (clamped, extrapolated) and equations of state (linear, Tait γ = 7).
 //! Each variant runs Martin & Moyce's column at a/dx = 20 to T = 2 and must stay finite (the
-//! guard), keep |ρ−ρ0|/ρ0 below 3·U_ref/c0 = 0.3, and put the front within 20% of the table at
+//! guard), keep |ρ−ρ0|/ρ0 below U_ref/c0 = 0.1 at every step (the water-hammer bound: an impact
+//! at U_ref compresses by at most ρ0·c0·U_ref/c0² — the guard's stop is three times this, so a
+//! bound equal to the guard's, as this test had until issue 13, could never fail; broken once by
+//! halving c0 with --set fluid.sound_speed: the deviation rose past 0.1 and the test failed), and
+//! put the front within 20% of the table at
 //! T = 1.98 (the baseline is 10.8 % ahead there at this resolution since the column keeps its
 //! hydrostatic start; 4.5 % when density reinitialisation reset it).
 //!
@@ -22,18 +26,21 @@ fn front_error(overrides: &[&str]) -> f64 {
     o.extend_from_slice(overrides);
     let scene = common::scene("bench/dambreak_val2d.ron", &o);
     let t_scale = (2.0f64 * 9.81).sqrt();
-    let mut app = common::run(scene, Some(2.1 / t_scale), |_| {});
+    let mut dev = 0.0f32;
+    let mut app = common::run(scene, Some(2.1 / t_scale), |app| {
+        let st = app.world().resource::<SphState<2>>();
+        dev = st
+            .particles
+            .rho
+            .iter()
+            .zip(&st.particles.kind)
+            .filter(|(_, k)| k.is_fluid())
+            .map(|(r, _)| ((r - 1000.0) / 1000.0).abs())
+            .fold(dev, f32::max);
+    });
     let world = app.world_mut();
-    let st = world.resource::<SphState<2>>();
-    let dev = st
-        .particles
-        .rho
-        .iter()
-        .zip(&st.particles.kind)
-        .filter(|(_, k)| k.is_fluid())
-        .map(|(r, _)| ((r - 1000.0) / 1000.0).abs())
-        .fold(0.0f32, f32::max);
-    assert!(dev < 0.3, "{overrides:?}: density deviation {dev}");
+    println!("{overrides:?}: largest |ρ−ρ0|/ρ0 over the run {dev:.4}");
+    assert!(dev < 0.1, "{overrides:?}: density deviation {dev}");
     let sim = scaled_series(world, "front", t_scale, 1.0).expect("front probe");
     let table = surge_front_table(include_str!("data/mm1952_surge_front.csv"));
     let (t, z) = table

@@ -36,6 +36,7 @@ fn roe_impedance_is_eq_15() {
         impedance: Impedance::Roe,
         dissipation: Dissipation::Full,
         wall_pressure: WallPressure::Clamped,
+        pressure_jump: sluice::core::riemann::PressureJump::Total,
     };
     let side = |rho: f32, p: f32| SideState {
         rho,

@@ -1,9 +1,8 @@
-//! Contract: the `--quick` validation cases that CI runs keep every metric within its tolerance:
-//! Martin & Moyce's surge front (case 1), Buchner's far-wall pressure (case 2) and the
-//! Taylor–Green vortex's decay rate (case 7). Sod (5) and the hydrostatic tank (6) run through
-//! the CLI in tests/validate_cli.rs. The tolerances, and the physical reason for each, live with
+//! Contract: all eight `--quick` validation cases (what `sluice validate --quick` runs) keep
+//! every metric within its tolerance. The tolerances, and the physical reason for each, live with
 //! the case in src/validation/cases/ and are printed with the values here, so a change that
-//! spoils accuracy fails CI and says which number moved.
+//! spoils accuracy fails CI and says which number moved. (Sod and the hydrostatic tank also run
+//! through the CLI in tests/validate_cli.rs.)
 //!
 //! A metric known to fail is pinned with its cause (README reports it as FAIL): the test then
 //! asserts exactly that set fails, so a fix — or a new failure — shows as a changed set.
@@ -24,7 +23,7 @@ fn check(id: &str, known_failures: &[&str]) {
             "{id}: {} = {:.4} (tolerance {}; {}) {}",
             m.name,
             m.value,
-            m.tolerance,
+            m.tolerance_text(),
             m.reason,
             if m.pass() { "pass" } else { "FAIL" }
         );
@@ -34,7 +33,7 @@ fn check(id: &str, known_failures: &[&str]) {
                 "{} = {:.4} (tolerance {}): {}",
                 m.name,
                 m.value,
-                m.tolerance,
+                m.tolerance_text(),
                 if known { "passes now: unpin it" } else { "fails" }
             ));
         }
@@ -49,21 +48,48 @@ fn martin_moyce_surge_front() {
 
 #[test]
 fn buchner_far_wall_pressure() {
-    // KNOWN FAIL since the column keeps its hydrostatic start through density reinitialisation
-    // (issue 12; the full-resolution run already failed its load RMS): arrival 0.220 late
-    // (tolerance 0.2), load RMS 0.265 (0.25), mean load 0.105 high (0.1). Isolated here: the
-    // start alone (ρ(p)·V masses, walls at ρ0 in the sum) gives arrival 0.188, RMS 0.307, mean
-    // 0.109; the walls mirrored in the sum alone (ρ0·V masses) arrival 0.216, RMS 0.260, mean
-    // 0.043; neither, as before, passes. The late front is the walls' part; why the mirrored
-    // floor slows it is not found yet (issue 13's Buchner item).
+    // KNOWN FAIL at dx = 0.015 m: the averaged load's RMS is 0.26 (tolerance 0.25) and the mean
+    // run-up load 0.13 low (0.1). The front now arrives on time (0.17 late, within 0.2) since the
+    // walls no longer pull liquid in tension onto them; the full-resolution run's load is in
+    // docs/accuracy.md. Cause of the low quick load not isolated (issue 13's note).
     check(
         "buchner",
-        &[
-            "arrival time error",
-            "RMS of load difference",
-            "mean p/(ρgH) difference",
-        ],
+        &["RMS of load difference", "mean p/(ρgH) difference"],
     );
+}
+
+#[test]
+fn lobovsky_wall_pressures_and_levels() {
+    // KNOWN FAIL: sensor 4 (z = 80 mm) reads 0.24 low and the H4 gauge's returning bore is early
+    // (RMS 0.14, tolerance 0.12 at this resolution); DualSPHysics misses both further (−0.30,
+    // 0.19 at full resolution, issue 13). Sensors 1–3 and sensor 1's noise pass.
+    check(
+        "lobovsky",
+        &["sensor 4, z = 80 mm: mean", "H4,"],
+    );
+}
+
+#[test]
+fn spheric_box_loads_and_levels() {
+    // KNOWN FAIL at dx = 0.05 m (H/dx = 11): gauge H1 (0.14, tolerance 0.1) and P1's mean load
+    // (−0.15, 0.1); at the full dx = 0.03 m both pass (docs/accuracy.md). P5 passes with the
+    // pressure floor.
+    check("spheric", &["H1,", "P1 mean"]);
+}
+
+#[test]
+fn sod_shock_tube() {
+    check("sod", &[]);
+}
+
+#[test]
+fn hydrostatic_tank() {
+    check("hydrostatic", &[]);
+}
+
+#[test]
+fn wall_noise_riemann_against_classic() {
+    check("wall_noise", &[]);
 }
 
 #[test]

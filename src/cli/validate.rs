@@ -1,7 +1,7 @@
 //! `sluice validate [CASE ...] [--quick] --out DIR`: runs validation cases and writes report.md,
 //! a CSV and a PNG per case.
 
-use crate::validation::cases::{CASES, Setup, run_case};
+use crate::validation::cases::{CASES, Setup, run_case_or_failure};
 use crate::validation::report;
 use clap::Args;
 use std::path::PathBuf;
@@ -17,6 +17,10 @@ pub struct ValidateArgs {
     /// Output directory.
     #[arg(long, default_value = "out/validate")]
     pub out: PathBuf,
+    /// Override a field of every case's scene, as `sluice run --set` (repeatable), to see what a
+    /// variation does to the metrics, e.g. --set fluid.sound_speed=34.31.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
 }
 
 /// Returns the exit code: 0 if every metric passes, 1 if one fails, 2 on errors.
@@ -36,16 +40,16 @@ pub fn validate(args: &ValidateArgs) -> i32 {
         let setup = Setup {
             quick: args.quick,
             root: &root,
-            overrides: &[],
+            overrides: &args.set,
         };
-        match run_case(id, &setup) {
+        match run_case_or_failure(id, &setup) {
             Ok(r) => {
                 for m in &r.metrics {
                     eprintln!(
                         "  {}: {:.4} (tolerance {}) {}",
                         m.name,
                         m.value,
-                        m.tolerance,
+                        m.tolerance_text(),
                         if m.pass() { "pass" } else { "FAIL" }
                     );
                 }

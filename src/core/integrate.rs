@@ -6,6 +6,7 @@
 //! point instead (both from one evaluation) is forward Euler on the acoustic waves and grows
 //! energy without bound.
 
+use super::eos::Eos;
 use super::particles::Particles;
 use super::scheme::Scheme;
 use super::vector::Vect;
@@ -124,4 +125,68 @@ pub fn update_pressure<const D: usize>(parts: &mut Particles<D>, scheme: &Scheme
                 *c = eos.sound_speed(rho[i], *p);
             }
         });
+}
+
+/// ρ ← max(ρ, ρ(floor)), p ← max(p, floor) for liquid particles: where a single-phase liquid
+/// would go into tension (flow separating from a body's top or lee, a column's corner leaving a
+/// wall), a real one ventilates (air from the free surface reaches it: gauge pressure 0) or
+/// cavitates (vapour pressure; Brennen 1995, *Cavitation and Bubble Dynamics*, ch. 1: water in
+/// practice holds no tension below it). The density is held too: a particle at the floor
+/// pressure has nothing pulling it back, and its continuity density kept falling as it drifted
+/// off (0.7ρ0 at the column corner of bench/dambreak_val2d.ron after 0.18 s with p floored
+/// alone); the volume it would have gained is the air's, not the water's. Mass is the
+/// particles' and unaffected. Returns how many particles were floored.
+pub fn floor_pressure<const D: usize>(parts: &mut Particles<D>, eos: &Eos, floor: f32) -> u64 {
+    let rho_floor = eos.density_for_pressure(floor);
+    let Particles {
+        rho, p, c, kind, ..
+    } = parts;
+    p.par_iter_mut()
+        .zip(rho.par_iter_mut())
+        .zip(c.par_iter_mut())
+        .zip(kind.par_iter())
+        .with_min_len(1024)
+        .map(|(((p, rho), c), k)| {
+            if k.is_fluid() && *p < floor {
+                *rho = rho_floor;
+                *p = floor;
+                *c = eos.sound_speed(rho_floor, floor);
+                1
+            } else {
+                0
+            }
+        })
+        .sum()
+}
+
+#[cfg(test)]
+mod tests {
+    //! Contract: the pressure floor lifts only liquid pressures below it (with their density to
+    //! the floor's), and leaves other particles and walls alone.
+    use super::*;
+    use crate::core::particles::Kind;
+    use crate::core::vector::Vect;
+
+    #[test]
+    fn floor_lifts_only_fluid_pressure_below_it() {
+        let mut p = Particles::<2>::default();
+        for (kind, pressure) in [
+            (Kind::Fluid, -500.0),
+            (Kind::Fluid, 300.0),
+            (Kind::Boundary(0), -500.0),
+        ] {
+            p.push(kind, Vect::ZERO, Vect::ZERO, 999.0, pressure, 20.0, 0.0, 1.0);
+        }
+        let eos = Eos {
+            law: crate::core::eos::EquationOfState::Linear,
+            rho0: 1000.0,
+            c0: 20.0,
+        };
+        assert_eq!(floor_pressure(&mut p, &eos, 0.0), 1);
+        assert_eq!(p.p, vec![0.0, 300.0, -500.0]);
+        // The floored particle sits at the floor's density (ρ0 for 0 Pa); the others keep theirs.
+        assert_eq!(p.rho, vec![1000.0, 999.0, 999.0]);
+        // A cavitation floor below every pressure changes nothing.
+        assert_eq!(floor_pressure(&mut p, &eos, -99e3), 0);
+    }
 }

@@ -71,8 +71,19 @@ fn solve_pair<const D: usize>(
     pair: &Pair<D>,
 ) -> (Interface, Vect<D>, f32) {
     let other = &peers[pair.j as usize];
-    let (v_j, p_j, rho_j, c_j) = if other.owner == FLUID {
-        (other.vel, other.p, other.rho, other.c)
+    let wall = other.owner != FLUID;
+    // Walls never pull: in a wall pair the fluid side's pressure enters as p_i⁺ = max(p_i, 0),
+    // as the wall's own state does. With p_i itself, a layer in tension (ρ < ρ0 where it spreads
+    // along a floor) got p* < 0 from the wall and was drawn onto the face: the put-back net
+    // caught 6.4e-3 of the fluid particle-steps of the H/dx = 10 dam break, 0 with p_i⁺.
+    let p_left = if wall { me.p.max(0.0) } else { me.p };
+    // `head`: the static part of p_L − p_R, which `PressureJump::Dynamic` leaves out of u*.
+    // Between fluid particles it is the hydrostatic −ρ̄ g·e r; a wall's mirrored state is built
+    // from i's own, so its whole difference p_L − p_w is static and no pressure-driven flux
+    // crosses a wall.
+    let (v_j, p_j, rho_j, c_j, head) = if !wall {
+        let head = scheme.gravity.dot(pair.e) * pair.r;
+        (other.vel, other.p, other.rho, other.c, -0.5 * (me.rho + other.rho) * head)
     } else {
         let lift = wall_lift(scheme, other.owner, pair);
         let p_w = match scheme.riemann.wall_pressure {
@@ -90,11 +101,11 @@ fn solve_pair<const D: usize>(
         } else {
             me.vel - n * (2.0 * (me.vel - other.vel).dot(n))
         };
-        (v_w, p_w, me.rho, me.c)
+        (v_w, p_w, me.rho, me.c, p_left - p_w)
     };
     let left = SideState {
         rho: me.rho,
-        p: me.p,
+        p: p_left,
         c: me.c,
         u: me.vel.dot(pair.e),
     };
@@ -106,7 +117,7 @@ fn solve_pair<const D: usize>(
     };
     let star = scheme
         .pair_scheme
-        .solve(&scheme.riemann, &left, &right, pair.r, scheme.kernel.h);
+        .solve(&scheme.riemann, &left, &right, pair.r, scheme.kernel.h, head);
     // v* = u* e + the mean tangential velocity, so v_i − v* = ½(v_i − v_j) + (½(U_L+U_R) − u*) e.
     let rel = (me.vel - v_j) * 0.5 + pair.e * (0.5 * (left.u + right.u) - star.u_star);
     (star, rel, other.vol)

@@ -43,12 +43,34 @@ impl Default for Dissipation {
 pub enum WallPressure {
     /// p_w = p_i⁺ + ρ_i·max(0, (g − a_w)·(r_w − r_i)) (Zhang et al. 2017, SPHinXsys), with
     /// p_i⁺ = max(p_i, 0) on both sides of a wall pair: walls never pull. Beside a vertical wall
-    /// the wall particles above i get p_i, which pushes still water down along it.
+    /// the wall particles above i get p_i, which pushes still water down along it: a 3D tank at
+    /// rest read +8.9 % at mid-depth after 1 s (scenes/hydrostatic_3d.ron, dx = 0.02 m), so the
+    /// still-water scenes name `Extrapolated`. It stays the default because the SPHERIC box
+    /// dam break without density reinitialisation needs it: with `Extrapolated` a particle
+    /// running along the floor into the box's side was crushed to ρ = 1.35ρ0 at t = 0.77 s and
+    /// the guard stopped the run (cause not isolated; issue 13's note).
     #[default]
     Clamped,
-    /// p_w = max(0, p_i⁺ + ρ_i·(g − a_w)·(r_w − r_i)): the hydrostatic extrapolation in every
-    /// direction, floored at zero; exact for water at rest beside vertical walls.
+    /// p_w = max(0, p_i + ρ_i·(g − a_w)·(r_w − r_i)): the hydrostatic extrapolation in every
+    /// direction, floored at zero; exact for water at rest beside vertical walls (+1.1 % in the
+    /// tank above, with the `Dynamic` pressure jump).
     Extrapolated,
+}
+
+/// Which pressure difference drives the interface velocity's dissipative part (p_L − p_R)/(2Z).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+pub enum PressureJump {
+    /// The whole difference p_L − p_R (the seed's eq. 14 as printed). Under gravity that includes
+    /// the hydrostatic head, so water at rest has u* ≠ 0 and the continuity equation diffuses its
+    /// density: near a free surface the one-sided stencil turns that into a source, and a 3D tank
+    /// at rest gained 14 % pressure at mid-depth in 5 s (scenes/hydrostatic_3d.ron).
+    Total,
+    /// p_L − p_R less its hydrostatic part −ρ̄(g − a_w)·e r: only the dynamic pressure diffuses,
+    /// the correction Fourtakas et al. (2019, Comput. Fluids 190) make to density diffusion for
+    /// the same reason. Water at rest then has u* = 0 exactly; nothing changes without gravity.
+    /// The default: the same tank then holds +1.1 % to +1.3 % from 0.5 s to 5 s.
+    #[default]
+    Dynamic,
 }
 
 /// Options of the pair solver.
@@ -58,6 +80,7 @@ pub struct RiemannOptions {
     pub impedance: Impedance,
     pub dissipation: Dissipation,
     pub wall_pressure: WallPressure,
+    pub pressure_jump: PressureJump,
 }
 
 /// How a pair's interface state is formed.
@@ -73,7 +96,8 @@ pub enum PairScheme {
 }
 
 impl PairScheme {
-    /// The interface state of a pair at distance `r` for smoothing length `h`.
+    /// The interface state of a pair at distance `r` for smoothing length `h`; `head` is the
+    /// hydrostatic part of p_L − p_R (see [`PressureJump`]).
     #[inline(always)]
     pub fn solve(
         &self,
@@ -82,9 +106,10 @@ impl PairScheme {
         r: &SideState,
         dist: f32,
         h: f32,
+        head: f32,
     ) -> Interface {
         match *self {
-            PairScheme::Riemann => riemann.solve(l, r),
+            PairScheme::Riemann => riemann.solve_with_head(l, r, head),
             PairScheme::Classic { alpha } => {
                 // v_ij·r_ij = −r (U_L − U_R) with r_ij = r_i − r_j = −r e.
                 let vr = -dist * (l.u - r.u);
@@ -142,7 +167,18 @@ impl RiemannOptions {
     /// Solves the pair problem.
     #[inline(always)]
     pub fn solve(&self, l: &SideState, r: &SideState) -> Interface {
+        self.solve_with_head(l, r, 0.0)
+    }
+
+    /// Solves the pair problem, with `head` the hydrostatic part of p_L − p_R, which
+    /// [`PressureJump::Dynamic`] leaves out of u*.
+    #[inline(always)]
+    pub fn solve_with_head(&self, l: &SideState, r: &SideState, head: f32) -> Interface {
         let z = self.impedance(l, r);
+        let jump = match self.pressure_jump {
+            PressureJump::Total => l.p - r.p,
+            PressureJump::Dynamic => l.p - r.p - head,
+        };
         let du = l.u - r.u;
         let z_diss = match self.dissipation {
             Dissipation::Full => z,
@@ -153,7 +189,7 @@ impl RiemannOptions {
             }
         };
         Interface {
-            u_star: 0.5 * (l.u + r.u) + (l.p - r.p) / (2.0 * z),
+            u_star: 0.5 * (l.u + r.u) + jump / (2.0 * z),
             p_star: 0.5 * (l.p + r.p) + 0.5 * z_diss * du,
         }
     }
@@ -180,6 +216,7 @@ mod tests {
                     impedance,
                     dissipation,
                     wall_pressure: WallPressure::Clamped,
+                    pressure_jump: PressureJump::Total,
                 });
             }
         }
@@ -254,6 +291,30 @@ mod tests {
     }
 
     #[test]
+    fn dynamic_jump_leaves_water_at_rest_at_rest() {
+        // Two particles at rest, j 0.01 m below i, pressures hydrostatic: p_L − p_R = −ρ g 0.01
+        // = −98.1 Pa, the head the caller passes. `Dynamic` gives u* = 0; `Total` the diffusive
+        // velocity −98.1/(2Z) that made a tank at rest gain pressure.
+        let (l, r) = (side(1000.0, 1000.0, 0.0), side(1000.0, 1098.1, 0.0));
+        let head = -1000.0 * 9.81 * 0.01;
+        let dynamic = RiemannOptions::default();
+        assert_eq!(dynamic.pressure_jump, PressureJump::Dynamic);
+        assert!(dynamic.solve_with_head(&l, &r, head).u_star.abs() < 1e-9);
+        let total = RiemannOptions {
+            pressure_jump: PressureJump::Total,
+            ..dynamic
+        };
+        let u = total.solve_with_head(&l, &r, head).u_star;
+        let z = total.impedance(&l, &r);
+        assert!((u - head / (2.0 * z)).abs() < 1e-6 * u.abs(), "{u}");
+        // The head changes u* only: p* is the same either way.
+        assert_eq!(
+            total.solve_with_head(&l, &r, head).p_star,
+            dynamic.solve_with_head(&l, &r, head).p_star
+        );
+    }
+
+    #[test]
     fn classic_scheme_adds_artificial_viscosity_only_for_approaching_pairs() {
         let classic = PairScheme::Classic { alpha: 0.1 };
         let o = RiemannOptions::default();
@@ -264,6 +325,7 @@ mod tests {
             &side(1000.0, 300.0, 0.5),
             r,
             h,
+            0.0,
         );
         assert_eq!(apart.p_star, 200.0);
         assert_eq!(apart.u_star, 0.0);
@@ -273,6 +335,7 @@ mod tests {
             &side(1000.0, 300.0, -0.5),
             r,
             h,
+            0.0,
         );
         assert!(closing.p_star > 200.0);
         // No pressure-jump term in u*: the classic scheme has no Riemann dissipation.

@@ -34,6 +34,8 @@ pub struct Scheme<const D: usize> {
     pub pair_scheme: PairScheme,
     /// Gravity when the scene names it, zero otherwise (it also enters the wall pressure).
     pub gravity: Vect<D>,
+    /// Lowest liquid pressure [Pa] (only read by the pressure-floor stage).
+    pub pressure_floor: f32,
     /// Dynamic viscosity μ (only read by the viscosity stage).
     pub viscosity: f32,
     pub cfl: Cfl,

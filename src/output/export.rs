@@ -110,6 +110,10 @@ pub struct Summary {
     pub simulated_time_s: f64,
     pub advection_steps: u64,
     pub acoustic_steps: u64,
+    /// Fluid particles × acoustic sub-steps.
+    pub fluid_particle_steps: u64,
+    /// Fluid particles found past a solid face and put back (see `keep_fluid_out_of_solids`).
+    pub wall_put_backs: u64,
     pub wall_time_s: f64,
     pub particle_steps_per_s: f64,
     pub wall_s_per_sim_s: f64,
@@ -152,6 +156,8 @@ pub fn summary<const D: usize>(world: &World, wall_time_s: f64) -> Summary {
         simulated_time_s: clock.time,
         advection_steps: clock.advection_steps,
         acoustic_steps: clock.acoustic_steps,
+        fluid_particle_steps: clock.fluid_particle_steps,
+        wall_put_backs: clock.wall_put_backs,
         wall_time_s,
         particle_steps_per_s: clock.particle_steps as f64 / wall_time_s.max(1e-12),
         wall_s_per_sim_s: wall_time_s / clock.time.max(1e-12),

@@ -274,6 +274,7 @@ pub fn scheme<const D: usize>(s: &SceneSpec, solids: &[SolidInfo<D>]) -> Scheme<
         riemann: s.riemann,
         pair_scheme: s.scheme,
         gravity,
+        pressure_floor: s.fluid.pressure_floor as f32,
         viscosity: if s.effects.contains(&Effect::Viscosity) {
             s.fluid.viscosity as f32
         } else {

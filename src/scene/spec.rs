@@ -87,6 +87,11 @@ pub struct FluidSpec {
     /// initial sound speed (gases).
     #[serde(default)]
     pub reference_velocity: Option<f64>,
+    /// Lowest gauge pressure the liquid can hold [Pa], read only when `effects` names
+    /// `PressureFloor`: 0 (the default) is ventilation, the ambient air reaching liquid that
+    /// separates from a body; p_v − p_atm ≈ −99 kPa (water at 20 °C) is the cavitation limit.
+    #[serde(default)]
+    pub pressure_floor: f64,
 }
 
 /// Optional physics a scene can ask for.
@@ -102,10 +107,14 @@ pub enum Effect {
     /// Shift interior particles toward uniform spacing once per advection step (for shear flows
     /// such as the Taylor–Green vortex; see src/core/shifting.rs).
     ParticleShifting,
+    /// Liquid pressure never below `fluid.pressure_floor` (see src/core/integrate.rs
+    /// `floor_pressure`): a single-phase model's stand-in for air or vapour entering where a
+    /// real flow cannot sustain tension.
+    PressureFloor,
 }
 
 impl Effect {
-    pub const ALL: [Effect; 7] = [
+    pub const ALL: [Effect; 8] = [
         Effect::Gravity,
         Effect::Viscosity,
         Effect::KernelCorrection,
@@ -113,6 +122,7 @@ impl Effect {
         Effect::EnergyEquation,
         Effect::ObstacleMotion,
         Effect::ParticleShifting,
+        Effect::PressureFloor,
     ];
 }
 

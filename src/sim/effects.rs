@@ -48,6 +48,10 @@ effect_plugin!(
     ParticleShiftingPlugin
 );
 effect_plugin!(
+    /// Liquid pressure floored at `fluid.pressure_floor` after every equation-of-state update.
+    PressureFloorPlugin
+);
+effect_plugin!(
     /// Prescribed motion of obstacles: their boundary particles carry the body's velocity.
     ObstacleMotionPlugin
 );
@@ -94,6 +98,17 @@ impl<const D: usize> Plugin for EnergyEquationPlugin<D> {
     }
 }
 
+impl<const D: usize> Plugin for PressureFloorPlugin<D> {
+    fn build(&self, app: &mut App) {
+        app.add_systems(
+            AcousticSchedule,
+            floor_liquid_pressure::<D>
+                .in_set(AcousticSystems::Pressure)
+                .after(super::stages::half_kick_density_and_pressure::<D>),
+        );
+    }
+}
+
 impl<const D: usize> Plugin for ObstacleMotionPlugin<D> {
     fn build(&self, app: &mut App) {
         app.add_systems(
@@ -127,6 +142,7 @@ pub fn systems_of(effect: Effect) -> &'static [&'static str] {
         Effect::EnergyEquation => &["energy_equation"],
         Effect::ObstacleMotion => &["prescribe_solid_velocities", "track_solid_offsets"],
         Effect::ParticleShifting => &["shift_toward_uniform_spacing"],
+        Effect::PressureFloor => &["floor_liquid_pressure"],
     }
 }
 
@@ -161,6 +177,7 @@ impl<const D: usize> Plugin for EffectPlugins<D> {
                 Effect::EnergyEquation => app.add_plugins(EnergyEquationPlugin::<D>),
                 Effect::ObstacleMotion => app.add_plugins(ObstacleMotionPlugin::<D>),
                 Effect::ParticleShifting => app.add_plugins(ParticleShiftingPlugin::<D>),
+                Effect::PressureFloor => app.add_plugins(PressureFloorPlugin::<D>),
             };
         }
     }
@@ -204,6 +221,17 @@ fn density_reinitialisation<const D: usize>(
         reinitialise_density(&mut st.particles, &st.neighbours, &st.scheme);
     update_pressure(&mut st.particles, &st.scheme);
     timers.add(Stage::Density, t0);
+}
+
+fn floor_liquid_pressure<const D: usize>(mut st: ResMut<SphState<D>>) {
+    let st = &mut *st;
+    if !st.scheme.eos.is_gas() {
+        crate::core::integrate::floor_pressure(
+            &mut st.particles,
+            &st.scheme.eos,
+            st.scheme.pressure_floor,
+        );
+    }
 }
 
 fn energy_equation<const D: usize>(mut st: ResMut<SphState<D>>, mut work: ResMut<WorkCounters>) {

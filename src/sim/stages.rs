@@ -74,6 +74,7 @@ pub fn run_acoustic_substeps<const D: usize>(world: &mut World) {
     world.resource_mut::<SimClock>().dt_advection = dt_adv;
     let mut used = 0.0f64;
     let n = world.resource::<SphState<D>>().particles.len() as u64;
+    let n_fluid = world.resource::<SphState<D>>().particles.fluid_count() as u64;
     let pacer = world.get_resource::<SubstepPacer>().cloned();
     let mut rested = Duration::ZERO;
     while used < dt_adv * (1.0 - 1e-9) {
@@ -90,6 +91,7 @@ pub fn run_acoustic_substeps<const D: usize>(world: &mut World) {
         clock.acoustic_steps += 1;
         clock.dt_acoustic = dt;
         clock.particle_steps += n;
+        clock.fluid_particle_steps += n_fluid;
         if let Some(p) = &pacer {
             rested += (p.0)(t_sub.elapsed());
         }
@@ -136,11 +138,12 @@ pub fn riemann_continuity<const D: usize>(
 /// ρ += ½Δt·dρ/dt, second half drift.
 pub fn half_kick_density_half_drift<const D: usize>(
     mut st: ResMut<SphState<D>>,
+    mut clock: ResMut<SimClock>,
     dt: Res<SubstepDt>,
 ) {
     integrate::kick_density(&mut st.particles, 0.5 * dt.0);
     integrate::drift(&mut st.particles, 0.5 * dt.0);
-    keep_fluid_out_of_solids(&mut st);
+    clock.wall_put_backs += keep_fluid_out_of_solids(&mut st);
 }
 
 /// The walls' last line of defence: a fluid particle that has crossed a wall or obstacle face is
@@ -149,7 +152,9 @@ pub fn half_kick_density_half_drift<const D: usize>(
 /// kernel support (a plate one dx thick) its single particle layer cannot, and without this the
 /// water of a dam break streamed through such a plate. A sub-step moves a particle a small
 /// fraction of dx, so it is caught just past the face it crossed, never past a plate's middle.
-pub fn keep_fluid_out_of_solids<const D: usize>(st: &mut SphState<D>) {
+/// Returns how many particles it put back (the summary's `wall_put_backs`): a count of the
+/// times the wall physics let fluid through, measured before this net acts.
+pub fn keep_fluid_out_of_solids<const D: usize>(st: &mut SphState<D>) -> u64 {
     use rayon::prelude::*;
     let SphState {
         particles,
@@ -163,10 +168,11 @@ pub fn keep_fluid_out_of_solids<const D: usize>(st: &mut SphState<D>) {
         .zip(vel.par_iter_mut())
         .zip(kind.par_iter())
         .with_min_len(1024)
-        .for_each(|((x, v), k)| {
+        .map(|((x, v), k)| {
             if !k.is_fluid() {
-                return;
+                return 0;
             }
+            let mut put_back = 0u64;
             for (s, (solid, offset)) in solids.iter().zip(solid_offsets.iter()).enumerate() {
                 if let Some((n, depth)) = solid.push_out(*x, *offset) {
                     *x += n * depth;
@@ -175,9 +181,12 @@ pub fn keep_fluid_out_of_solids<const D: usize>(st: &mut SphState<D>) {
                     if vn < 0.0 {
                         *v -= n * vn;
                     }
+                    put_back = 1;
                 }
             }
-        });
+            put_back
+        })
+        .sum()
 }
 
 /// Advance the clock by the step just taken.

@@ -38,6 +38,13 @@ pub struct SimClock {
     pub dt_acoustic: f64,
     /// Sum over steps of (all particles × acoustic sub-steps).
     pub particle_steps: u64,
+    /// Sum over steps of (fluid particles × acoustic sub-steps).
+    #[serde(default)]
+    pub fluid_particle_steps: u64,
+    /// How often the last-line put-back ([`crate::sim::stages::keep_fluid_out_of_solids`])
+    /// found a fluid particle past a solid face: the walls' physics failed that many times.
+    #[serde(default)]
+    pub wall_put_backs: u64,
 }
 
 impl SimClock {

@@ -22,6 +22,27 @@ impl Metric {
     pub fn pass(&self) -> bool {
         self.value.is_finite() && self.value.abs() <= self.tolerance
     }
+
+    /// A figure reported beside the asserted ones, with no tolerance of its own (the report
+    /// shows "—"; it fails only if it is not a number).
+    pub fn reported(name: String, value: f64, unit: &'static str, reason: &'static str) -> Self {
+        Metric {
+            name,
+            value,
+            tolerance: f64::INFINITY,
+            unit,
+            reason,
+        }
+    }
+
+    /// The tolerance as the report prints it.
+    pub fn tolerance_text(&self) -> String {
+        if self.tolerance.is_finite() {
+            format!("{}", self.tolerance)
+        } else {
+            "— (reported)".into()
+        }
+    }
 }
 
 /// A series to plot and tabulate.

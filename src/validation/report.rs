@@ -43,7 +43,9 @@ pub fn write(dir: &Path, cases: &[CaseResult], quick: bool) -> Result<(), String
         }
         write_atomic(&dir.join(format!("{}.csv", c.id)), csv.as_bytes())
             .map_err(|e| format!("cannot write {}.csv: {e}", c.id))?;
-        super::plot::write_png(c, &dir.join(format!("{}.png", c.id)))?;
+        if !c.curves.is_empty() {
+            super::plot::write_png(c, &dir.join(format!("{}.png", c.id)))?;
+        }
         case_section(&mut md, c, "##", "");
     }
     write_atomic(&dir.join("report.md"), md.as_bytes())
@@ -65,7 +67,7 @@ pub fn case_section(md: &mut String, c: &CaseResult, heading: &str, image_dir: &
             m.name,
             m.value,
             m.unit,
-            m.tolerance,
+            m.tolerance_text(),
             m.unit,
             if m.pass() { "pass" } else { "**FAIL**" },
             m.reason

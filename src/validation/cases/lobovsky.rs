@@ -11,6 +11,9 @@ const SENSORS: [(&str, &str); 4] = [
     ("sensor3", "sensor 3, z = 30 mm"),
     ("sensor4", "sensor 4, z = 80 mm"),
 ];
+/// The downstream wall and the sensors' heights on it (SOURCE.txt).
+const WALL_X: f64 = 1.61;
+const SENSOR_HEIGHTS: [f64; 4] = [0.003, 0.015, 0.03, 0.08];
 const GAUGES: [(&str, &str); 4] = [
     ("H1", "H1, x = 0.300 m"),
     ("H2", "H2, x = 0.865 m"),
@@ -20,12 +23,23 @@ const GAUGES: [(&str, &str); 4] = [
 
 pub(super) fn lobovsky(setup: &Setup) -> Result<CaseResult, String> {
     let dx = if setup.quick { 0.01 } else { 0.004 };
-    let s = scene(
+    let mut s = scene(
         setup,
         "lobovsky_2d.ron",
         &[format!("particle_spacing={dx}")],
     )?;
     let dx = s.particle_spacing;
+    let c0 = crate::scene::build::derive(&s).c0 as f64;
+    // The peer's pressure points sit 1.5 h inside the wall face (where DualSPHysics's own
+    // examples put them); sample there too, beside the face, to compare like with like.
+    let inside = 1.5 * s.smoothing_ratio * dx;
+    for (k, z) in SENSOR_HEIGHTS.iter().enumerate() {
+        s.probes.push(crate::scene::ProbeSpec::Pressure {
+            name: format!("sensor{}_inside", k + 1),
+            at: vec![WALL_X - inside, *z],
+            reference: None,
+        });
+    }
     let h = 0.3f64;
     let t_scale = (9.81 / h).sqrt();
     let p_scale = 1.0 / (1000.0 * 9.81 * h);
@@ -66,6 +80,48 @@ pub(super) fn lobovsky(setup: &Setup) -> Result<CaseResult, String> {
             unit: "",
             reason: "the quasi-static run-up load after the impact, repeatable in the experiment; 0.1 ρgH is the hydrostatic pressure of 0.1H of water",
         });
+        let noise = high_frequency_rms(&sim, 3.0..=5.5, 0.2);
+        if k == 0 {
+            // Weak compressibility rings at a frequency set by c0: f·H/c0 stays put when c0
+            // changes if the noise is acoustic (compare a run with --set fluid.sound_speed).
+            let f = ringing_frequency(&sim, 3.0..=5.5, 0.2) * t_scale;
+            metrics.push(Metric::reported(
+                format!("{title}: ringing frequency f·H/c0 (f = {f:.0} Hz from zero crossings about the ΔT = 0.2 mean, 3 ≤ T ≤ 5.5)"),
+                f * h / c0,
+                "",
+                "the acoustic part of the noise: a column of depth ~H rings at ~c0/(4H), f·H/c0 ≈ 0.25; a value that holds when c0 doubles says the noise is weak compressibility",
+            ));
+        }
+        metrics.push(if k == 0 {
+            Metric {
+                name: format!("{title}: noise, RMS of p/(ρgH) about its ΔT = 0.2 mean, 3 ≤ T ≤ 5.5"),
+                value: noise,
+                tolerance: 0.12,
+                unit: "",
+                reason: "at least as quiet as the peer: DualSPHysics 5.4 on this case at the same dp reads 0.12 (issue 13), and the experiment's own scatter about its mean is 0.1",
+            }
+        } else {
+            Metric::reported(
+                format!("{title}: noise, RMS about the ΔT = 0.2 mean, 3 ≤ T ≤ 5.5"),
+                noise,
+                "",
+                "the run's own acoustic ringing at this sensor (probes sampled at 2 kHz; the experiment at 20 kHz)",
+            )
+        });
+        let inner = scaled_series(app.world_mut(), &format!("{probe}_inside"), t_scale, p_scale)
+            .ok_or(format!("no {probe}_inside probe"))?;
+        metrics.push(Metric::reported(
+            format!("{title}, 1.5 h inside the face: mean p/(ρgH) difference, 3 ≤ T ≤ 5.5"),
+            mean_difference(&inner, &exp, 3.0..=5.5),
+            "",
+            "the same load where the peer samples",
+        ));
+        metrics.push(Metric::reported(
+            format!("{title}, 1.5 h inside the face: noise"),
+            high_frequency_rms(&inner, 3.0..=5.5, 0.2),
+            "",
+            "as above, at the peer's sampling point",
+        ));
         curves.push(Curve::simulated(&label, sim).in_panel(*title));
         curves.push(Curve::reference("Lobovský (2014)", thin(exp, 2000)).in_panel(*title));
     }

@@ -78,7 +78,12 @@ pub(super) fn martin_moyce(setup: &Setup) -> Result<CaseResult, String> {
     let mps = read(MPS_FILE)?;
     let mps_summary = summarise(&relative_errors(&sim, &mps, 2.5));
     let errors = relative_errors(&sim, &table, 2.5);
-    let FrontErrors { lag, rms, .. } = summarise(&errors);
+    let FrontErrors {
+        lag,
+        rms,
+        worst,
+        late: late_error,
+    } = summarise(&errors);
     // Front speed once the start no longer matters: least-squares dZ/dT over 1.4 ≤ T ≤ 2.5 of
     // the table's points and of the simulation at the same times.
     let late: Vec<(f64, f64, f64)> = super::series::at_reference_times(&sim, &table, 1.4..=2.5);
@@ -111,13 +116,24 @@ pub(super) fn martin_moyce(setup: &Setup) -> Result<CaseResult, String> {
         })
         .collect(),
         metrics: vec![
-            Metric {
-                name: "RMS relative Z error, T ≤ 2.5".into(),
-                value: rms,
-                tolerance: 0.17,
-                unit: "",
-                reason: "from T = 0.84 on the table's marks come ~0.27 later in T than this release and than K&O's MPS of the same release (the last two metrics); a gate lifted in finite time moves the front further ahead, not back (the gate curve), so the offset is in how the experiment started, which the paper does not record: the front leads by 11–20 %",
-            },
+            Metric::reported(
+                "RMS relative Z error against the 1952 table, T ≤ 2.5".into(),
+                rms,
+                "",
+                "a known offset, reported and not asserted: from T = 0.84 on the table's marks come ~0.27 later in T than this release and than Koshizuka & Oka's MPS of the same release (asserted below, within 1.5 % RMS); a gate lifted in finite time moves the front further ahead, not back (the gate curve), so the offset is in how the experiment started, which the paper does not record",
+            ),
+            Metric::reported(
+                "largest relative Z error against the table, T ≤ 2.5".into(),
+                worst,
+                "",
+                "the same offset at its largest (the front leads the table by 11–20 % from T = 0.84)",
+            ),
+            Metric::reported(
+                "largest relative Z error against the table, 2 ≤ T ≤ 2.5".into(),
+                late_error,
+                "",
+                "the offset late in the run, when the front's speed matches the table's (the speed metric below)",
+            ),
             Metric {
                 name: format!(
                     "front speed dZ/dT, 1.4 ≤ T ≤ 2.5, relative error (table {speed_exp:.3})"
@@ -148,6 +164,13 @@ pub(super) fn martin_moyce(setup: &Setup) -> Result<CaseResult, String> {
                 tolerance: 0.05,
                 unit: "",
                 reason: "single points carry the digitisation (±1.5 %) and tip-resolution (±2 %) errors together, and near T = 0 a 0.02 error in Z is 2 %",
+            },
+            Metric {
+                name: "largest relative Z difference from K&O's MPS, 2 ≤ T ≤ 2.5".into(),
+                value: mps_summary.late,
+                tolerance: 0.035,
+                unit: "",
+                reason: "late points carry the digitisation (±1.5 %) and tip-resolution (±2 %) errors without the start's: at Z ≈ 3 a 0.02 error in Z is under 1 %",
             },
         ],
         particles: particles::<2>(&app),

@@ -82,6 +82,36 @@ pub(super) fn steps(app: &App) -> u64 {
         .advection_steps
 }
 
+/// Runs the case `id`, or, if its simulation fails (the guard stops it), a result with one failing
+/// metric that says why: a report of eight cases keeps the seven that ran (an unknown id is
+/// still an error).
+pub fn run_case_or_failure(id: &str, setup: &Setup) -> Result<CaseResult, String> {
+    let Some(&known) = CASES.iter().find(|c| **c == id) else {
+        return run_case(id, setup);
+    };
+    run_case(id, setup).or_else(|e| {
+        Ok(CaseResult {
+            id: known,
+            title: format!("`{known}` did not complete"),
+            reference: "—".into(),
+            x_label: String::new(),
+            y_label: String::new(),
+            curves: vec![],
+            metrics: vec![Metric {
+                name: format!("run completed ({e})"),
+                value: f64::NAN,
+                tolerance: 0.0,
+                unit: "",
+                reason: "a case whose run fails has no metrics; the report keeps the rest",
+            }],
+            particles: 0,
+            dx: f64::NAN,
+            wall_s: f64::NAN,
+            steps: 0,
+        })
+    })
+}
+
 /// Runs the case `id`; `setup.root` is the project directory (scenes/, tests/data/, assets/).
 pub fn run_case(id: &str, setup: &Setup) -> Result<CaseResult, String> {
     match id {

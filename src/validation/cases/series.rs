@@ -113,11 +113,39 @@ pub fn high_frequency_rms(s: &[(f64, f64)], window: RangeInclusive<f64>, width: 
     (residuals.iter().sum::<f64>() / residuals.len().max(1) as f64).sqrt()
 }
 
+/// Mean frequency of the part of `s` faster than a `width` moving average, over `window`, from
+/// its zero crossings (crossings / (2 · duration)), in cycles per unit of `s`'s time.
+pub fn ringing_frequency(s: &[(f64, f64)], window: RangeInclusive<f64>, width: f64) -> f64 {
+    let smooth = moving_average(s, width);
+    let r: Vec<(f64, f64)> = s
+        .iter()
+        .zip(&smooth)
+        .filter(|(a, _)| window.contains(&a.0))
+        .map(|(a, b)| (a.0, a.1 - b.1))
+        .collect();
+    let crossings = r.windows(2).filter(|w| (w[0].1 < 0.0) != (w[1].1 < 0.0)).count();
+    let duration = r.last().map_or(0.0, |l| l.0) - r.first().map_or(0.0, |f| f.0);
+    crossings as f64 / (2.0 * duration.max(1e-300))
+}
+
 #[cfg(test)]
 mod tests {
     //! Contract: the moving-average split returns ~zero for a straight line and the amplitude/√2
     //! of a fast sine riding on a slow load.
     use super::*;
+
+    #[test]
+    fn ringing_frequency_of_a_fast_sine_on_a_slow_load() {
+        // 40 cycles per unit on a slow ramp, sampled 2000 times per unit: read within 2 %.
+        let s: Vec<(f64, f64)> = (0..4000)
+            .map(|k| {
+                let t = k as f64 / 2000.0;
+                (t, 0.5 * t + 0.1 * (2.0 * std::f64::consts::PI * 40.0 * t + 0.3).sin())
+            })
+            .collect();
+        let f = ringing_frequency(&s, 0.3..=1.7, 0.2);
+        assert!((f - 40.0).abs() < 0.8, "{f}");
+    }
 
     #[test]
     fn high_frequency_part() {

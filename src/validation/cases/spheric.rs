@@ -78,6 +78,15 @@ pub(super) fn spheric(setup: &Setup) -> Result<CaseResult, String> {
                 reason: "the quasi-steady load of the flow held up by the box; 0.1 ρgH is the hydrostatic pressure of 5.5 cm of water",
             });
         }
+        if probe == "P5" {
+            metrics.push(Metric {
+                name: "P5 (box top) mean p/(ρgH) difference, 2 ≤ T ≤ 5".into(),
+                value: mean_difference(&sim, &exp, 2.0..=5.0),
+                tolerance: 0.1,
+                unit: "",
+                reason: "after the wave passes over the box the real flow separates from its top and lets air in: the sensor reads about 0; a single-phase liquid that may go into tension reads −0.5 to −3.5 there (issue 13); 0.1 ρgH as for P1",
+            });
+        }
         curves.push(Curve::simulated(&label, sim).in_panel(title));
         curves.push(Curve::reference("Kleefsman et al. (2005)", exp).in_panel(title));
     }
