@@ -72,11 +72,14 @@ fn solve_pair<const D: usize>(
 ) -> (Interface, Vect<D>, f32) {
     let other = &peers[pair.j as usize];
     let wall = other.owner != FLUID;
-    // Walls never pull: in a wall pair the fluid side's pressure enters as p_i⁺ = max(p_i, 0),
-    // as the wall's own state does. With p_i itself, a layer in tension (ρ < ρ0 where it spreads
-    // along a floor) got p* < 0 from the wall and was drawn onto the face: the put-back net
-    // caught 6.4e-3 of the fluid particle-steps of the H/dx = 10 dam break, 0 with p_i⁺.
-    let p_left = if wall { me.p.max(0.0) } else { me.p };
+    // The fluid side of a wall pair enters with its own pressure, tension included: a wall is the
+    // mirror image of the fluid, and a mirror image of liquid in tension pulls. Entering with
+    // p_i⁺ (walls never pull) kept thin layers in tension off the faces (the put-back net's rate
+    // in an H/dx = 10 dam break fell from 6.4e-3 to 0) but made the wall a one-sided force: the
+    // classic scheme, which has no Riemann dissipation to absorb it, gained 29 % energy in the
+    // same case. Where a scene wants no tension it names `PressureFloor`, which removes it on
+    // both sides.
+    let p_left = me.p;
     // `head`: the static part of p_L − p_R, which `PressureJump::Dynamic` leaves out of u*.
     // Between fluid particles it is the hydrostatic −ρ̄ g·e r; a wall's mirrored state is built
     // from i's own, so its whole difference p_L − p_w is static and no pressure-driven flux

@@ -45,7 +45,7 @@ pub(super) fn buchner(setup: &Setup) -> Result<CaseResult, String> {
                 value: ta_sim - ta_exp,
                 tolerance: 0.2,
                 unit: "",
-                reason: "the experiment's sensor sits higher (0.267H vs 0.2H: wetted ~0.05 later) and its gate lifts in finite time; a coarse front lags by ~0.1",
+                reason: "the digitised rise itself spans ~0.1 in T, and a coarse front is a few particles thick and lags by ~0.1; the other differences would make the simulation early, not late (the experiment's sensor sits higher, 0.267H against 0.2H, and its gate lifts in finite time), so lateness beyond 0.2 means the run-up of the front's tip builds pressure too slowly (measured at H/dx = 40: the front reaches the wall at T = 2.39 and the pressure at 0.2H passes 0.2 at T = 2.68 with the pressure floor, 2.56 without)",
             },
             Metric {
                 name: "RMS of load difference (sim averaged over ΔT = 0.2), 2.5 ≤ T ≤ 6".into(),
