@@ -160,14 +160,15 @@ fn hard_case<const D: usize>(
 }
 
 /// KNOWN FAIL (pinned, both schemes): the put-back net catches fluid past a face more often than
-/// once per 10⁵ fluid particle-steps in these cases. Measured 2026-12-15, Riemann / Classic:
-/// coarse_dam_break 6.4e-3 / 1.2e-3, thin_plate 3.8e-3 / 2.0e-3, spheric_3d_coarse 4.3e-4 /
-/// 1.0e-3, fast_jet 3.3e-4 / 5.5e-4, obstacle_dam_break_3s 8.6e-5 / 1.2e-4; still water, the
-/// disordered start, the moving cylinder and the gas tube need it never. Until this session the
-/// check measured positions after the net and could not see it. Cause (not yet fixed): the wall
-/// repels only through the pair pressure p* = ½(p_i + p_w) + ½Z(U_L − U_R); a thin, fast layer
-/// at a face has p ≈ 0, so nothing but the dissipative velocity term resists gravity or
-/// inertia pressing it on, and at r < 0.87 dx the cubic spline's gradient weakens further.
+/// once per 10⁵ fluid particle-steps in these cases. Measured 2026-12-15 (Riemann): thin_plate
+/// 4.0e-3, fast_jet 1.5e-3, spheric_3d_coarse 5.0e-4, coarse_dam_break 3.9e-4,
+/// obstacle_dam_break_3s 8.8e-5 (at the block's top corners); still water, the disordered start,
+/// the moving cylinder and the gas tube need it never. Until issue 13 the check measured
+/// positions after the net and could not see it. Cause: the wall's mirrored state carries the
+/// fluid particle's own pressure, tension included, so liquid in tension beside a face is pulled
+/// onto it (entering wall pairs with p_i⁺ took coarse_dam_break to 0 but made the wall one-sided
+/// and Classic gained 29 % energy there; the scenes that want no tension name `PressureFloor`);
+/// the one-dx plate relies on the net by design; at convex corners liquid grazes the faces.
 const PUT_BACK_KNOWN: [&str; 5] = [
     "coarse_dam_break.ron",
     "thin_plate.ron",

@@ -12,7 +12,7 @@
 //! layer is squeezed against a face (its centre may pass the face by ~0.1 dx while still on the
 //! fluid side of the first wall-particle row) and nothing more.
 //! Broken once (2026-12-15): wall pairs given p_w = 0 in `core/rates.rs` → dam_break_2d's rate
-//! rose to the order of 10⁻² and the test failed.
+//! rose to 2.9·10⁻² (2,557,295 put-backs in 8.9·10⁷ particle-steps) and the test failed.
 //!
 //! KNOWN FAIL (pinned: the test asserts these exceed the bound, so a fix shows): the seed's 2D
 //! obstacle scene (2.0e-4), SPHERIC Test 2 (5.8e-5) and Lobovský (1.2e-5). In the obstacle dam

@@ -5,7 +5,7 @@
 //! guard), keep |ρ−ρ0|/ρ0 below U_ref/c0 = 0.1 at every step (the water-hammer bound: an impact
 //! at U_ref compresses by at most ρ0·c0·U_ref/c0² — the guard's stop is three times this, so a
 //! bound equal to the guard's, as this test had until issue 13, could never fail; broken once by
-//! halving c0 with --set fluid.sound_speed: the deviation rose past 0.1 and the test failed), and
+//! halving c0 (fluid.sound_speed=31.3): the deviation reached 0.21, which the old bound passed), and
 //! put the front within 20% of the table at
 //! T = 1.98 (the baseline is 10.8 % ahead there at this resolution since the column keeps its
 //! hydrostatic start; 4.5 % when density reinitialisation reset it).

@@ -162,7 +162,8 @@ pub fn floor_pressure<const D: usize>(parts: &mut Particles<D>, eos: &Eos, floor
 #[cfg(test)]
 mod tests {
     //! Contract: the pressure floor lifts only liquid pressures below it (with their density to
-    //! the floor's), and leaves other particles and walls alone.
+    //! the floor's), and leaves other particles and walls alone. Broken once (2026-12-15): with the
+    //! density left as it was, the test failed.
     use super::*;
     use crate::core::particles::Kind;
     use crate::core::vector::Vect;

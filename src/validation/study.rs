@@ -374,7 +374,7 @@ mod tests {
     use super::*;
 
     /// Orders are fitted only through series whose error falls at every refinement. Checked
-    /// broken once: without the monotone test the second series reads order 0.29 instead of None.
+    /// broken once: without the monotone test the second series reads order 0.50 instead of None.
     #[test]
     fn orders_only_through_monotone_series() {
         let run = |key: &str, dx: f64, error: f64| Run {
