@@ -89,7 +89,7 @@ pub(super) fn lobovsky(setup: &Setup) -> Result<CaseResult, String> {
                 format!("{title}: ringing frequency f·H/c0 (f = {f:.0} Hz from zero crossings about the ΔT = 0.2 mean, 3 ≤ T ≤ 5.5)"),
                 f * h / c0,
                 "",
-                "the acoustic part of the noise: a column of depth ~H rings at ~c0/(4H), f·H/c0 ≈ 0.25; a value that holds when c0 doubles says the noise is weak compressibility",
+                "which part of the noise is acoustic: if it were all weak compressibility, f would double with c0 and f·H/c0 hold (measured 2026-12-15: 102 Hz at c0, 137 Hz at 2c0, so partly)",
             ));
         }
         metrics.push(if k == 0 {
