@@ -63,6 +63,13 @@ fn seed_scenes_run_the_papers_scheme() {
         assert_eq!(s.riemann.dissipation, Dissipation::Full, "{}", s.name);
         // Not in the paper (it prints no wall treatment); the scenes say why.
         assert_eq!(s.riemann.wall_pressure, WallPressure::Extrapolated, "{}", s.name);
+        // Eq. (14) as printed: u*'s pressure difference whole, hydrostatic head included.
+        assert_eq!(
+            s.riemann.pressure_jump,
+            sluice::core::riemann::PressureJump::Total,
+            "{}",
+            s.name
+        );
         assert_eq!(s.kernel, KernelKind::CubicSpline, "{}", s.name);
         assert!(s.effects.contains(&Effect::KernelCorrection), "{}", s.name);
         assert!(s.effects.contains(&Effect::Viscosity), "{}", s.name);

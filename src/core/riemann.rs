@@ -42,7 +42,7 @@ impl Default for Dissipation {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
 pub enum WallPressure {
     /// p_w = p_i⁺ + ρ_i·max(0, (g − a_w)·(r_w − r_i)) (Zhang et al. 2017, SPHinXsys), with
-    /// p_i⁺ = max(p_i, 0) on both sides of a wall pair: walls never pull. Beside a vertical wall
+    /// p_i⁺ = max(p_i, 0); the fluid side keeps p_i (see `core::rates`). Beside a vertical wall
     /// the wall particles above i get p_i, which pushes still water down along it: a 3D tank at
     /// rest read +8.9 % at mid-depth after 1 s (scenes/hydrostatic_3d.ron, dx = 0.02 m), so the
     /// still-water scenes name `Extrapolated`. It stays the default because the SPHERIC box

@@ -330,7 +330,7 @@ fn report_markdown(
         super::accuracy::machine()
     );
     s.push_str("Li H., Huo Y., Sun Z., Zhang Y., Yu Y., Feng Y., Zhao G. (2024). 基于黎曼求解器的 SPH 算法及其应用 (An SPH algorithm based on a Riemann solver and its application). *智能计算机与应用* 14(8): 98–101. DOI 10.20169/j.issn.2095-2163.240816.\n\n");
-    s.push_str("The paper's scheme is the default of both seed scenes: `riemann: (impedance: Roe, dissipation: Full, wall_pressure: Extrapolated)` with `KernelCorrection` and the cubic spline. What the paper does not print, and Sluice therefore chose, is said in the scenes: h = 1.3 dx, c0 = 10√(2gH), a linear weakly compressible EOS for water, dummy-particle walls whose Riemann state mirrors the fluid's (pressure extrapolated hydrostatically), and no density reinitialisation (the paper prints none and its scheme is stable without it).\n\n## Equations, code and tests\n\n| eq. | what | where | checked by |\n|---|---|---|---|\n");
+    s.push_str("The paper's scheme is the default of both seed scenes: `riemann: (impedance: Roe, dissipation: Full, wall_pressure: Extrapolated, pressure_jump: Total)` with `KernelCorrection` and the cubic spline. What the paper does not print, and Sluice therefore chose, is said in the scenes: h = 1.3 dx, c0 = 10√(2gH), a linear weakly compressible EOS for water, dummy-particle walls whose Riemann state mirrors the fluid's (pressure extrapolated hydrostatically), and no density reinitialisation (the paper prints none and its scheme is stable without it).\n\n## Equations, code and tests\n\n| eq. | what | where | checked by |\n|---|---|---|---|\n");
     for (eq, what, code, test) in EQUATIONS {
         let _ = writeln!(s, "| {eq} | {what} | {code} | {test} |");
     }
