@@ -75,11 +75,10 @@ fn solve_pair<const D: usize>(
     // The fluid side of a wall pair enters with its own pressure, tension included: a wall is the
     // mirror image of the fluid, and a mirror image of liquid in tension pulls. Entering with
     // p_i⁺ (walls never pull) kept thin layers in tension off the faces (the put-back net's rate
-    // in an H/dx = 10 dam break fell from 6.4e-3 to 0) but made the wall a one-sided force: the
+    // in an H/dx = 10 dam break fell from 3.9e-4 to 0) but made the wall a one-sided force: the
     // classic scheme, which has no Riemann dissipation to absorb it, gained 29 % energy in the
     // same case. Where a scene wants no tension it names `PressureFloor`, which removes it on
     // both sides.
-    let p_left = me.p;
     // `head`: the static part of p_L − p_R, which `PressureJump::Dynamic` leaves out of u*.
     // Between fluid particles it is the hydrostatic −ρ̄ g·e r; a wall's mirrored state is built
     // from i's own, so its whole difference p_L − p_w is static and no pressure-driven flux
@@ -104,11 +103,11 @@ fn solve_pair<const D: usize>(
         } else {
             me.vel - n * (2.0 * (me.vel - other.vel).dot(n))
         };
-        (v_w, p_w, me.rho, me.c, p_left - p_w)
+        (v_w, p_w, me.rho, me.c, me.p - p_w)
     };
     let left = SideState {
         rho: me.rho,
-        p: p_left,
+        p: me.p,
         c: me.c,
         u: me.vel.dot(pair.e),
     };
