@@ -44,7 +44,7 @@ fn lattice<const D: usize>(n: usize, jitter: f32) -> Particles<D> {
 fn lists<const D: usize>(p: &mut Particles<D>, k: &Kernel) -> NeighbourList<D> {
     let grid = sort_by_cell(p, k.support(), None);
     let mut list = NeighbourList::default();
-    build_neighbours(p, &grid, k, &mut list);
+    build_neighbours(p, &grid, k, false, &mut list);
     list
 }
 

@@ -1,7 +1,7 @@
 //! Contract: `sluice validate CASE... --quick --out DIR` runs the cases and writes `report.md`
 //! (every metric with its tolerance, reason and pass/fail), a CSV of both series and a PNG plot
 //! per case, and exits 0 when every metric passes. Sod and the hydrostatic tank are the cheap
-//! cases: their tolerances are those of tests/sod_shock_tube.rs and tests/hydrostatic.rs.
+//! cases: their bounds are those of tests/shock_tubes.rs and tests/hydrostatic.rs.
 
 use std::process::Command;
 

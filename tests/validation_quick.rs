@@ -1,4 +1,4 @@
-//! Contract: all eight `--quick` validation cases (what `sluice validate --quick` runs) keep
+//! Contract: all nine `--quick` validation cases (what `sluice validate --quick` runs) keep
 //! every metric within its tolerance. The tolerances, and the physical reason for each, live with
 //! the case in src/validation/cases/ and are printed with the values here, so a change that
 //! spoils accuracy fails CI and says which number moved. (Sod and the hydrostatic tank also run
@@ -80,6 +80,11 @@ fn spheric_box_loads_and_levels() {
 #[test]
 fn sod_shock_tube() {
     check("sod", &[]);
+}
+
+#[test]
+fn toro_1_shock_tube() {
+    check("toro_1", &[]);
 }
 
 #[test]

@@ -296,14 +296,20 @@ fn run_dim<const D: usize>(
         }
         _ => {
             if !args.quiet {
+                let density = match summary.max_density_deviation {
+                    Some(dev) => format!("max |ρ−ρ0|/ρ0 = {dev:.4}"),
+                    None => format!(
+                        "ρ from {:.4} to {:.4}",
+                        summary.density_range[0], summary.density_range[1]
+                    ),
+                };
                 eprintln!(
-                    "done: t = {:.4} s in {:.1} s wall ({} advection / {} acoustic steps, {:.2} M particle-steps/s, max |ρ−ρ0|/ρ0 = {:.4}); results in {}",
+                    "done: t = {:.4} s in {:.1} s wall ({} advection / {} acoustic steps, {:.2} M particle-steps/s, {density}); results in {}",
                     summary.simulated_time_s,
                     wall,
                     summary.advection_steps,
                     summary.acoustic_steps,
                     summary.particle_steps_per_s / 1e6,
-                    summary.max_density_deviation,
                     out.display()
                 );
             }

@@ -232,14 +232,26 @@ pub fn sort_by_cell<const D: usize>(
 }
 
 /// Builds neighbour lists for the fluid particles of `particles` (which must be in `grid`'s order).
+///
+/// With `adaptive` each particle has its own `particles.h`: fluid j is i's neighbour if
+/// r < 2 max(h_i, h_j) (symmetric, so every pair force has its reaction), a wall particle if
+/// r < 2 h_i (it mirrors i), and `dw` is i's own slope −∂W(r, h_i)/∂r; the grid's cells must
+/// hold the largest support. Otherwise every pair uses `kernel`.
 pub fn build_neighbours<const D: usize>(
     particles: &Particles<D>,
     grid: &CellGrid<D>,
     kernel: &Kernel,
+    adaptive: bool,
     list: &mut NeighbourList<D>,
 ) {
     let n = particles.len();
-    let support2 = kernel.support() * kernel.support();
+    let support = if adaptive {
+        grid.cell_size
+    } else {
+        kernel.support()
+    };
+    let support2 = support * support;
+    let (h, kind) = (&particles.h, &particles.kind);
     let pos = &particles.pos;
     // Candidate scan shared by the counting and the filling pass (generic, so it inlines).
     // `PERIODIC` is a constant so that the closed-domain loop carries no image arithmetic.
@@ -281,12 +293,19 @@ pub fn build_neighbours<const D: usize>(
             chunk.start.push(0);
             for i in c * CHUNK..((c + 1) * CHUNK).min(n) {
                 if particles.kind[i].is_fluid() {
+                    let own = if adaptive { kernel.with_h(h[i]) } else { *kernel };
                     let push = |j: usize, d: Vect<D>, r2: f32| {
                         let r = r2.sqrt();
+                        if adaptive {
+                            let reach = if kind[j].is_fluid() { h[i].max(h[j]) } else { h[i] };
+                            if r >= 2.0 * reach {
+                                return;
+                            }
+                        }
                         chunk.pairs.push(Pair {
                             j: j as u32,
                             r,
-                            dw: -kernel.derivative(r),
+                            dw: -own.derivative(r),
                             e: d / r,
                         });
                     };
@@ -343,7 +362,7 @@ mod tests {
         let grid = sort_by_cell(&mut p, support, periodic.as_ref());
         let image = |d: Vect<D>| periodic.map(|b| b.nearest_image(d)).unwrap_or(d);
         let mut list = NeighbourList::default();
-        build_neighbours(&p, &grid, &kernel, &mut list);
+        build_neighbours(&p, &grid, &kernel, false, &mut list);
         let mut found = BTreeSet::new();
         for i in 0..p.len() {
             for pair in list.of(i) {

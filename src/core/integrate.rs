@@ -19,7 +19,8 @@ pub fn advection_dt<const D: usize>(
     viscous: bool,
 ) -> f32 {
     let vmax = max_speed(parts);
-    let mut dt = scheme.cfl.advection * scheme.h() / vmax.max(scheme.reference_velocity).max(1e-12);
+    let h = if scheme.adaptive() { smallest_fluid_h(parts) } else { scheme.h() };
+    let mut dt = scheme.cfl.advection * h / vmax.max(scheme.reference_velocity).max(1e-12);
     if viscous && scheme.viscosity > 0.0 {
         let nu = scheme.viscosity / scheme.eos.rho0;
         dt = dt.min(scheme.cfl.viscous * scheme.h() * scheme.h() / nu);
@@ -29,6 +30,15 @@ pub fn advection_dt<const D: usize>(
 
 /// Acoustic step: Δt_ac = CFL_ac·h / max(c + |v|) over fluid particles.
 pub fn acoustic_dt<const D: usize>(parts: &Particles<D>, scheme: &Scheme<D>) -> f32 {
+    if scheme.adaptive() {
+        // Each particle's own h: a compressed region (small h) sets the step.
+        return (0..parts.len())
+            .into_par_iter()
+            .with_min_len(1024)
+            .filter(|&i| parts.kind[i].is_fluid())
+            .map(|i| scheme.cfl.acoustic * parts.h[i] / (parts.c[i] + parts.vel[i].norm()).max(1e-12))
+            .reduce(|| f32::MAX, f32::min);
+    }
     let signal = (0..parts.len())
         .into_par_iter()
         .with_min_len(1024)
@@ -36,6 +46,16 @@ pub fn acoustic_dt<const D: usize>(parts: &Particles<D>, scheme: &Scheme<D>) -> 
         .map(|i| parts.c[i] + parts.vel[i].norm())
         .reduce(|| 0.0f32, f32::max);
     scheme.cfl.acoustic * scheme.h() / signal.max(1e-12)
+}
+
+/// Smallest smoothing length of a fluid particle.
+fn smallest_fluid_h<const D: usize>(parts: &Particles<D>) -> f32 {
+    (0..parts.len())
+        .into_par_iter()
+        .with_min_len(1024)
+        .filter(|&i| parts.kind[i].is_fluid())
+        .map(|i| parts.h[i])
+        .reduce(|| f32::MAX, f32::min)
 }
 
 /// Largest fluid speed.

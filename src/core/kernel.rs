@@ -24,6 +24,7 @@ pub struct Kernel {
     alpha: f32,
     /// The 1D Wendland C2 is a different polynomial from the 2D/3D one.
     one_d: bool,
+    dim: u8,
 }
 
 impl Kernel {
@@ -45,7 +46,28 @@ impl Kernel {
             inv_h: 1.0 / h,
             alpha,
             one_d: dim == 1,
+            dim: dim as u8,
         }
+    }
+
+    /// The same kernel at smoothing length `h` (a particle's own h under an adaptive smoothing
+    /// length): W(r, h) = (h₀/h)^d W(r h₀/h, h₀), so only the scale factors change.
+    #[inline]
+    pub fn with_h(&self, h: f32) -> Self {
+        let ratio = self.h / h;
+        Self {
+            h,
+            inv_h: 1.0 / h,
+            alpha: self.alpha * ratio.powi(self.dim as i32),
+            ..*self
+        }
+    }
+
+    /// ∂W/∂h at fixed r: −(d W + r ∂W/∂r)/h (W depends on r and h only through q = r/h and the
+    /// 1/h^d normalisation). The grad-h terms of an adaptive smoothing length are sums of it.
+    #[inline]
+    pub fn dh(&self, r: f32) -> f32 {
+        -(self.dim as f32 * self.value(r) + r * self.derivative(r)) * self.inv_h
     }
 
     /// Support radius (the kernel is zero beyond it).
@@ -161,6 +183,23 @@ mod tests {
                     );
                 }
                 assert_eq!(k.value(k.support() * 1.0001), 0.0);
+                // with_h is the kernel built at that h, and dh its finite difference in h.
+                let h2 = 0.017;
+                let (k2, fresh) = (k.with_h(h2), Kernel::new(kind, dim, h2));
+                for i in 1..40 {
+                    let r = k2.support() * i as f32 / 40.0;
+                    let scale = fresh.value(0.0);
+                    assert!((k2.value(r) - fresh.value(r)).abs() < 1e-5 * scale);
+                    let eps = 1e-5;
+                    let fd = (k.with_h(h2 + eps).value(r) as f64
+                        - k.with_h(h2 - eps).value(r) as f64)
+                        / (2.0 * eps as f64);
+                    assert!(
+                        (fd - k2.dh(r) as f64).abs() < 3e-3 * scale as f64 / h2 as f64,
+                        "{kind:?} {dim}D r={r}: dW/dh fd {fd} vs {}",
+                        k2.dh(r)
+                    );
+                }
             }
         }
     }

@@ -13,6 +13,7 @@ pub mod roughness;
 pub mod riemann;
 pub mod scheme;
 pub mod shifting;
+pub mod smoothing;
 pub mod summation;
 pub mod vector;
 pub mod viscosity;

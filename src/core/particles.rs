@@ -43,6 +43,11 @@ pub struct Particles<const D: usize> {
     pub acc_prior: Vec<Vect<D>>,
     /// Kernel gradient correction matrices B_i (identity when correction is off).
     pub correction: Vec<Mat<D>>,
+    /// Smoothing length of each particle: the scene's h everywhere unless it names
+    /// `AdaptiveSmoothingLength` (src/core/smoothing.rs), which solves it from the density.
+    pub h: Vec<f32>,
+    /// Grad-h factor Ω_i = 1 + (h_i/(d ρ_i)) ∂ρ_i/∂h_i of an adaptive smoothing length (1 otherwise).
+    pub omega: Vec<f32>,
     /// Boundary particles: the unit normal of their solid's nearest face (its sign is irrelevant);
     /// zero for fluid. The fluid–wall Riemann state mirrors only the velocity along it.
     pub normal: Vec<Vect<D>>,
@@ -57,7 +62,8 @@ impl<const D: usize> Particles<D> {
         self.pos.is_empty()
     }
 
-    /// Appends one particle; rates start at zero, correction at identity.
+    /// Appends one particle; rates start at zero, correction at identity, smoothing length at
+    /// zero until the caller sets it ([`Particles::set_smoothing_length`]).
     #[allow(clippy::too_many_arguments)]
     pub fn push(
         &mut self,
@@ -85,6 +91,14 @@ impl<const D: usize> Particles<D> {
         self.acc_prior.push(Vect::ZERO);
         self.correction.push(Mat::IDENTITY);
         self.normal.push(Vect::ZERO);
+        self.h.push(0.0);
+        self.omega.push(1.0);
+    }
+
+    /// Gives every particle smoothing length `h` (and Ω = 1).
+    pub fn set_smoothing_length(&mut self, h: f32) {
+        self.h.iter_mut().for_each(|x| *x = h);
+        self.omega.iter_mut().for_each(|x| *x = 1.0);
     }
 
     /// Reorders every array so that new index `k` holds old particle `order[k]`.
@@ -109,6 +123,8 @@ impl<const D: usize> Particles<D> {
         gather(&mut self.acc_prior, order);
         gather(&mut self.correction, order);
         gather(&mut self.normal, order);
+        gather(&mut self.h, order);
+        gather(&mut self.omega, order);
     }
 
     /// Volume m/ρ of particle `i`.

@@ -6,6 +6,7 @@
 //! p_w = p_i + ρ_i·max(0, (g − a_w)·(r_w − r_i)), v_w = v_i − 2((v_i − u_w)·n)n (n the wall normal).
 
 use super::grid::{NeighbourList, Pair};
+use super::kernel::Kernel;
 use super::particles::{Kind, Particles};
 use super::riemann::{Interface, SideState, WallPressure};
 use super::scheme::Scheme;
@@ -69,6 +70,7 @@ fn solve_pair<const D: usize>(
     scheme: &Scheme<D>,
     me: &Peer<D>,
     pair: &Pair<D>,
+    h: f32,
 ) -> (Interface, Vect<D>, f32) {
     let other = &peers[pair.j as usize];
     let wall = other.owner != FLUID;
@@ -119,7 +121,7 @@ fn solve_pair<const D: usize>(
     };
     let star = scheme
         .pair_scheme
-        .solve(&scheme.riemann, &left, &right, pair.r, scheme.kernel.h, head);
+        .solve(&scheme.riemann, &left, &right, pair.r, h, head);
     // v* = u* e + the mean tangential velocity, so v_i − v* = ½(v_i − v_j) + (½(U_L+U_R) − u*) e.
     let rel = (me.vel - v_j) * 0.5 + pair.e * (0.5 * (left.u + right.u) - star.u_star);
     (star, rel, other.vol)
@@ -148,19 +150,85 @@ fn gather<const D: usize, T: Send + Sync + Copy>(
     list.pair_count() as u64
 }
 
+/// The pair terms of an adaptive smoothing length (src/core/smoothing.rs): each particle's h and
+/// grad-h factor Ω. With them the momentum equation is Price (2012) eq. 35 with the interface
+/// pressure p* in place of P_i and P_j (Inutsuka 2002's Godunov SPH does the same):
+///   dv_i/dt = −Σ_j m_j p* [∂W(h_i)/(Ω_i ρ_i²) + ∂W(h_j)/(Ω_j ρ_j²)] e_ij,
+/// symmetric in i and j, so momentum and (with the energy rate below) total energy are conserved.
+/// A wall particle mirrors i (ρ_j = ρ_i, h_j = h_i, Ω_j = Ω_i, m_j = ρ_i V_j).
+struct GradH<'a> {
+    kernel: Kernel,
+    h: &'a [f32],
+    omega: &'a [f32],
+}
+
+impl<'p> GradH<'p> {
+    fn of<const D: usize>(h: &'p [f32], omega: &'p [f32], scheme: &Scheme<D>) -> Option<Self> {
+        scheme.adaptive().then(|| GradH {
+            kernel: scheme.kernel,
+            h,
+            omega,
+        })
+    }
+
+    /// The pair's smoothing length for the Riemann solver's h-scaled terms: the mean.
+    #[inline(always)]
+    fn pair_h<const D: usize>(&self, i: usize, pair: &Pair<D>) -> f32 {
+        0.5 * (self.h[i] + self.h[pair.j as usize])
+    }
+
+    /// w_ij with dv_i/dt = −Σ_j p* w_ij e_ij.
+    #[inline(always)]
+    fn momentum_weight<const D: usize>(
+        &self,
+        i: usize,
+        me: &Peer<D>,
+        other: &Peer<D>,
+        pair: &Pair<D>,
+    ) -> f32 {
+        let own = pair.dw / (self.omega[i] * me.rho);
+        if other.owner != FLUID {
+            return 2.0 * other.vol * own;
+        }
+        let j = pair.j as usize;
+        let dw_j = -self.kernel.with_h(self.h[j]).derivative(pair.r);
+        let m_j = other.vol * other.rho;
+        m_j * (own / me.rho + dw_j / (self.omega[j] * other.rho * other.rho))
+    }
+
+    /// The factor of (v_i − v*)·e dw_i in dρ_i/dt: 2 m_j/Ω_i, the time derivative of the
+    /// summation density at fixed h (Price 2012 eq. 29) with the Riemann solver's v*.
+    #[inline(always)]
+    fn continuity_weight<const D: usize>(&self, i: usize, me: &Peer<D>, other: &Peer<D>) -> f32 {
+        let rho_j = if other.owner == FLUID { other.rho } else { me.rho };
+        2.0 * other.vol * rho_j / self.omega[i]
+    }
+}
+
 /// dv/dt = −(2/ρ_i) Σ_j V_j p* ∇_i W_ij (seed eq. 12) for every fluid particle, from the current
-/// pressures and velocities. Returns the number of pair evaluations.
+/// pressures and velocities (the grad-h form of [`GradH`] under an adaptive smoothing length).
+/// Returns the number of pair evaluations.
 pub fn momentum_rates<const D: usize>(
     parts: &mut Particles<D>,
     list: &NeighbourList<D>,
     scheme: &Scheme<D>,
 ) -> u64 {
     let peers = peers(parts);
+    let grad_h = GradH::of(&parts.h, &parts.omega, scheme);
     let normals = &parts.normal;
-    gather(&mut parts.acc, &peers, list, Vect::ZERO, |_, me, pairs| {
+    let h = scheme.kernel.h;
+    gather(&mut parts.acc, &peers, list, Vect::ZERO, |i, me, pairs| {
         let mut force = Vect::ZERO;
+        if let Some(g) = &grad_h {
+            for pair in pairs {
+                let (star, _, _) = solve_pair(&peers, normals, scheme, me, pair, g.pair_h(i, pair));
+                let w = g.momentum_weight(i, me, &peers[pair.j as usize], pair);
+                force += pair.e * (w * star.p_star);
+            }
+            return -force;
+        }
         for pair in pairs {
-            let (star, _, vol_j) = solve_pair(&peers, normals, scheme, me, pair);
+            let (star, _, vol_j) = solve_pair(&peers, normals, scheme, me, pair, h);
             force += pair.e * (pair.dw * vol_j * star.p_star);
         }
         force * (-2.0 / me.rho)
@@ -179,34 +247,90 @@ pub fn continuity_rates<const D: usize>(
         drho,
         correction,
         normal: normals,
+        h: hs,
+        omega,
         ..
     } = parts;
+    let grad_h = GradH::of(hs, omega, scheme);
+    let h = scheme.kernel.h;
     gather(drho, &peers, list, 0.0, |i, me, pairs| {
         let b = correction[i];
         let mut div = 0.0;
+        if let Some(g) = &grad_h {
+            for pair in pairs {
+                let (_, rel, _) = solve_pair(&peers, normals, scheme, me, pair, g.pair_h(i, pair));
+                let w = g.continuity_weight(i, me, &peers[pair.j as usize]);
+                div += w * pair.dw * rel.dot(b.mul_vec(pair.e));
+            }
+            return div;
+        }
         for pair in pairs {
-            let (_, rel, vol_j) = solve_pair(&peers, normals, scheme, me, pair);
+            let (_, rel, vol_j) = solve_pair(&peers, normals, scheme, me, pair, h);
             div += vol_j * pair.dw * rel.dot(b.mul_vec(pair.e));
         }
         2.0 * me.rho * div
     })
 }
 
-/// de/dt = (2/ρ_i) Σ_j V_j p* (v_i − v*)·∇_i W_ij: the work of the same interface states the
-/// momentum equation uses, so that Σ m (½v² + e) is conserved by the semi-discrete scheme.
+/// de/dt = (2/ρ_i) Σ_j V_j p* (v̄_i − v*)·∇_i W_ij: the work of the same interface states the
+/// momentum equation uses (the grad-h weights of [`GradH`] under an adaptive smoothing length),
+/// so that Σ m (½v² + e) is conserved. v̄_i = v_i + ½ dt (dv_i/dt) is the sub-step's mean
+/// velocity: the kick changes ½ m v² by exactly m v̄·a dt, so with v̄ here the internal energy
+/// takes what the kinetic energy gives, including the O(a² dt²) part that the start-of-step
+/// velocity leaves out (Caramana et al. 1998, J. Comput. Phys. 146, 227, "compatible" energy).
+/// With v_i instead, Sod and Toro's test 1 gained 0.1 % of their total energy by t = 0.2, all of
+/// it heat behind the shock, where the post-shock density then read 1 % low at every dx.
+/// Must run after every acceleration of the sub-step is known and before the kick.
 pub fn energy_rates<const D: usize>(
     parts: &mut Particles<D>,
     list: &NeighbourList<D>,
     scheme: &Scheme<D>,
+    dt: f32,
 ) -> u64 {
     let peers = peers(parts);
-    let normals = &parts.normal;
-    gather(&mut parts.de, &peers, list, 0.0, |_, me, pairs| {
-        let mut sum = 0.0;
-        for pair in pairs {
-            let (star, rel, vol_j) = solve_pair(&peers, normals, scheme, me, pair);
-            sum += vol_j * star.p_star * pair.dw * rel.dot(pair.e);
+    let grad_h = GradH::of(&parts.h, &parts.omega, scheme);
+    let Particles {
+        de,
+        normal: normals,
+        acc,
+        acc_prior,
+        e: energy,
+        ..
+    } = parts;
+    let h = scheme.kernel.h;
+    let alpha_u = scheme.conductivity;
+    // Price (2008) eq. 28: de_i += −Σ_j m_j α_u v_u (e_i − e_j) ½(dw_i + dw_j) / ρ̄, with
+    // v_u = √(|p_i − p_j|/ρ̄); antisymmetric in i, j, so it moves energy without creating any.
+    // Fluid pairs only: a wall is adiabatic.
+    let conduction = |i: usize, me: &Peer<D>, pair: &Pair<D>, dw_mean: f32| -> f32 {
+        let other = &peers[pair.j as usize];
+        if alpha_u == 0.0 || other.owner != FLUID {
+            return 0.0;
         }
-        2.0 / me.rho * sum
+        let rho_mean = 0.5 * (me.rho + other.rho);
+        let v_u = ((me.p - other.p).abs() / rho_mean).sqrt();
+        let m_j = other.vol * other.rho;
+        -m_j * alpha_u * v_u * (energy[i] - energy[pair.j as usize]) * dw_mean / rho_mean
+    };
+    gather(de, &peers, list, 0.0, |i, me, pairs| {
+        let half_kick = (acc[i] + acc_prior[i]) * (0.5 * dt);
+        let mut sum = 0.0;
+        if let Some(g) = &grad_h {
+            for pair in pairs {
+                let (star, rel, _) = solve_pair(&peers, normals, scheme, me, pair, g.pair_h(i, pair));
+                let w = g.momentum_weight(i, me, &peers[pair.j as usize], pair);
+                sum += w * star.p_star * (rel + half_kick).dot(pair.e);
+                let dw_j = -g.kernel.with_h(g.h[pair.j as usize]).derivative(pair.r);
+                sum += conduction(i, me, pair, 0.5 * (pair.dw + dw_j));
+            }
+            return sum;
+        }
+        let mut heat = 0.0;
+        for pair in pairs {
+            let (star, rel, vol_j) = solve_pair(&peers, normals, scheme, me, pair, h);
+            sum += vol_j * star.p_star * pair.dw * (rel + half_kick).dot(pair.e);
+            heat += conduction(i, me, pair, pair.dw);
+        }
+        2.0 / me.rho * sum + heat
     })
 }

@@ -71,7 +71,7 @@ mod tests {
         }
         let grid = sort_by_cell(&mut parts, kernel.support(), None);
         let mut list = NeighbourList::default();
-        build_neighbours(&parts, &grid, &kernel, &mut list);
+        build_neighbours(&parts, &grid, &kernel, false, &mut list);
         (parts, list, kernel)
     }
 

@@ -36,6 +36,8 @@ pub struct Scheme<const D: usize> {
     pub gravity: Vect<D>,
     /// Lowest liquid pressure [Pa] (only read by the pressure-floor stage).
     pub pressure_floor: f32,
+    /// Artificial conductivity α_u of a gas's energy equation (0: none).
+    pub conductivity: f32,
     /// Dynamic viscosity μ (only read by the viscosity stage).
     pub viscosity: f32,
     pub cfl: Cfl,
@@ -47,10 +49,19 @@ pub struct Scheme<const D: usize> {
     pub lattice_sigma: f32,
     /// The periodic box, when the scene's domain wraps around.
     pub periodic: Option<PeriodicBox<D>>,
+    /// η of h_i = η (m_i/ρ_i)^(1/d) when the scene names `AdaptiveSmoothingLength`
+    /// (src/core/smoothing.rs); `None`: every particle has the kernel's fixed h.
+    pub adaptive_eta: Option<f32>,
 }
 
 impl<const D: usize> Scheme<D> {
     pub fn h(&self) -> f32 {
         self.kernel.h
+    }
+
+    /// Whether each particle carries its own smoothing length.
+    #[inline]
+    pub fn adaptive(&self) -> bool {
+        self.adaptive_eta.is_some()
     }
 }

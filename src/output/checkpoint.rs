@@ -60,7 +60,7 @@ pub fn encode<const D: usize>(world: &mut World) -> std::io::Result<Vec<u8>> {
         .cloned()
         .unwrap_or_default();
     let header = Header {
-        version: 1,
+        version: 2,
         dimension: D,
         scene: crate::scene::to_ron(&world.resource::<ActiveScene>().0),
         clock: world.resource::<SimClock>().clone(),
@@ -83,7 +83,7 @@ pub fn encode<const D: usize>(world: &mut World) -> std::io::Result<Vec<u8>> {
             v.0.iter().for_each(|&x| put(&mut out, x));
         }
         for x in [
-            p.rho[i], p.p[i], p.c[i], p.e[i], p.mass[i], p.drho[i], p.de[i],
+            p.rho[i], p.p[i], p.c[i], p.e[i], p.mass[i], p.drho[i], p.de[i], p.h[i], p.omega[i],
         ] {
             put(&mut out, x);
         }
@@ -128,6 +128,13 @@ pub fn decode(bytes: Vec<u8>, path: &Path) -> Result<Checkpoint, String> {
             .ok_or("truncated checkpoint header")?,
     )
     .map_err(|e| format!("{}: bad checkpoint header: {e}", path.display()))?;
+    if header.version != 2 {
+        return Err(format!(
+            "{}: checkpoint format {} (this build reads format 2, which adds smoothing lengths)",
+            path.display(),
+            header.version
+        ));
+    }
     let scene = crate::scene::parse_scene(&header.scene, path, &[]).map_err(|e| e.to_string())?;
     Ok(Checkpoint {
         scene,
@@ -141,7 +148,7 @@ impl Checkpoint {
     pub fn restore<const D: usize>(self, world: &mut World) -> Result<(), String> {
         let h = self.header;
         let n = h.particles;
-        let per = 4 * (4 * D + 7 + D * D + 2);
+        let per = 4 * (4 * D + 9 + D * D + 2);
         if h.dimension != D || self.data.len() != n * per {
             return Err(format!(
                 "checkpoint holds {} bytes of particle data, expected {}",
@@ -183,6 +190,8 @@ impl Checkpoint {
             p.mass[i] = f();
             p.drho[i] = f();
             p.de[i] = f();
+            p.h[i] = f();
+            p.omega[i] = f();
             let mut m = Mat::<D>::ZERO;
             for row in m.0.iter_mut() {
                 for x in row.iter_mut() {

@@ -117,7 +117,10 @@ pub struct Summary {
     pub wall_time_s: f64,
     pub particle_steps_per_s: f64,
     pub wall_s_per_sim_s: f64,
-    pub max_density_deviation: f64,
+    /// Largest |ρ − ρ0|/ρ0 of a liquid; absent (null) for a gas, which has no reference density.
+    pub max_density_deviation: Option<f64>,
+    /// Smallest and largest fluid density [kg/m³ or the scene's unit]: a gas's compression.
+    pub density_range: [f64; 2],
     pub energy_drift: Option<f64>,
     pub stage_share: std::collections::BTreeMap<String, f64>,
     pub frames: usize,
@@ -137,6 +140,10 @@ pub fn summary<const D: usize>(world: &World, wall_time_s: f64) -> Summary {
         .filter(|&i| p.kind[i].is_fluid())
         .map(|i| ((p.rho[i] as f64 - rho0) / rho0).abs())
         .fold(0.0, f64::max);
+    let density_range = (0..p.len())
+        .filter(|&i| p.kind[i].is_fluid())
+        .map(|i| p.rho[i] as f64)
+        .fold([f64::INFINITY, f64::NEG_INFINITY], |[lo, hi], r| [lo.min(r), hi.max(r)]);
     let energy = crate::sim::probes::energy(p, &st.scheme);
     let total: f64 = energy.iter().sum();
     let drift = st
@@ -161,11 +168,8 @@ pub fn summary<const D: usize>(world: &World, wall_time_s: f64) -> Summary {
         wall_time_s,
         particle_steps_per_s: clock.particle_steps as f64 / wall_time_s.max(1e-12),
         wall_s_per_sim_s: wall_time_s / clock.time.max(1e-12),
-        max_density_deviation: if st.scheme.eos.is_gas() {
-            f64::NAN
-        } else {
-            max_dev
-        },
+        max_density_deviation: (!st.scheme.eos.is_gas()).then_some(max_dev),
+        density_range,
         energy_drift: drift,
         stage_share: world
             .resource::<StageTimers>()

@@ -275,6 +275,7 @@ pub fn scheme<const D: usize>(s: &SceneSpec, solids: &[SolidInfo<D>]) -> Scheme<
         pair_scheme: s.scheme,
         gravity,
         pressure_floor: s.fluid.pressure_floor as f32,
+        conductivity: s.fluid.conductivity as f32,
         viscosity: if s.effects.contains(&Effect::Viscosity) {
             s.fluid.viscosity as f32
         } else {
@@ -295,6 +296,10 @@ pub fn scheme<const D: usize>(s: &SceneSpec, solids: &[SolidInfo<D>]) -> Scheme<
             .collect(),
         lattice_sigma: lattice_sigma::<D>(&kernel, dr.dx),
         periodic: periodic_box::<D>(s),
+        adaptive_eta: s
+            .effects
+            .contains(&Effect::AdaptiveSmoothingLength)
+            .then_some(s.smoothing_ratio as f32),
     }
 }
 

@@ -92,6 +92,13 @@ pub struct FluidSpec {
     /// separates from a body; p_v − p_atm ≈ −99 kPa (water at 20 °C) is the cavitation limit.
     #[serde(default)]
     pub pressure_floor: f64,
+    /// Artificial conductivity α_u of a gas (read only with `EnergyEquation`; 0, the default,
+    /// is none): internal energy diffuses between neighbours at the signal speed
+    /// √(|p_i − p_j|/ρ̄), which vanishes where the pressure is uniform, so a contact in
+    /// pressure balance is left alone while the start-up pressure blip at a contact is smoothed
+    /// (Price 2008, J. Comput. Phys. 227, 10040; α_u = 1 there).
+    #[serde(default)]
+    pub conductivity: f64,
 }
 
 /// Optional physics a scene can ask for.
@@ -111,10 +118,15 @@ pub enum Effect {
     /// `floor_pressure`): a single-phase model's stand-in for air or vapour entering where a
     /// real flow cannot sustain tension.
     PressureFloor,
+    /// Each particle's smoothing length solved with its density, h = η (m/ρ)^(1/d) with
+    /// η = `smoothing_ratio` (src/core/smoothing.rs): compressible flow, where the spacing
+    /// changes several-fold. Density comes from the summation, so it replaces
+    /// `DensityReinitialisation`.
+    AdaptiveSmoothingLength,
 }
 
 impl Effect {
-    pub const ALL: [Effect; 8] = [
+    pub const ALL: [Effect; 9] = [
         Effect::Gravity,
         Effect::Viscosity,
         Effect::KernelCorrection,
@@ -123,6 +135,7 @@ impl Effect {
         Effect::ObstacleMotion,
         Effect::ParticleShifting,
         Effect::PressureFloor,
+        Effect::AdaptiveSmoothingLength,
     ];
 }
 

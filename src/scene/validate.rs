@@ -140,6 +140,34 @@ pub fn validate(s: &SceneSpec) -> Check {
             "EnergyEquation is only meaningful with fluid.eos: IdealGas(..)",
         ));
     }
+    if !(s.fluid.conductivity >= 0.0 && s.fluid.conductivity.is_finite()) {
+        return Err(FieldError::new(
+            "fluid.conductivity",
+            format!("must be zero or positive, got {}", s.fluid.conductivity),
+        ));
+    }
+    if s.fluid.conductivity > 0.0 && !gas {
+        return Err(FieldError::new(
+            "fluid.conductivity",
+            "artificial conductivity acts on a gas's internal energy: it needs fluid.eos: IdealGas(..)",
+        ));
+    }
+    if has(Effect::AdaptiveSmoothingLength) {
+        // The adaptive solve is itself a density summation, and the viscous and shifting
+        // stages are written for one h (their pair terms are not yet symmetrised over h_i, h_j).
+        for (other, why) in [
+            (Effect::DensityReinitialisation, "the adaptive solve already sets the density by summation"),
+            (Effect::Viscosity, "the viscous term is not yet formulated for a varying h"),
+            (Effect::ParticleShifting, "shifting is not yet formulated for a varying h"),
+        ] {
+            if has(other) {
+                return Err(FieldError::new(
+                    "effects",
+                    format!("AdaptiveSmoothingLength cannot be combined with {other:?}: {why}"),
+                ));
+            }
+        }
+    }
     if has(Effect::Viscosity) && s.fluid.viscosity <= 0.0 {
         return Err(FieldError::new(
             "fluid.viscosity",

@@ -9,6 +9,7 @@ use crate::core::integrate::{add_body_force, update_pressure};
 use crate::core::particles::Kind;
 use crate::core::rates::energy_rates;
 use crate::core::shifting::shift_particles;
+use crate::core::smoothing::solve_smoothing_lengths;
 use crate::core::summation::reinitialise_density;
 use crate::core::viscosity::viscous_acceleration;
 use crate::scene::{Effect, SceneSpec};
@@ -52,6 +53,10 @@ effect_plugin!(
     PressureFloorPlugin
 );
 effect_plugin!(
+    /// Smoothing lengths solved with the summation density once per advection step.
+    AdaptiveSmoothingLengthPlugin
+);
+effect_plugin!(
     /// Prescribed motion of obstacles: their boundary particles carry the body's velocity.
     ObstacleMotionPlugin
 );
@@ -89,11 +94,24 @@ impl<const D: usize> Plugin for DensityReinitialisationPlugin<D> {
     }
 }
 
-impl<const D: usize> Plugin for EnergyEquationPlugin<D> {
+impl<const D: usize> Plugin for AdaptiveSmoothingLengthPlugin<D> {
     fn build(&self, app: &mut App) {
         app.add_systems(
+            FixedUpdate,
+            adaptive_smoothing_length::<D>.in_set(DensitySystems::Reinitialise),
+        );
+    }
+}
+
+impl<const D: usize> Plugin for EnergyEquationPlugin<D> {
+    fn build(&self, app: &mut App) {
+        // After every force of the sub-step is known, before the kick: the energy rate uses the
+        // sub-step's mean velocity (src/core/rates.rs `energy_rates`).
+        app.add_systems(
             AcousticSchedule,
-            energy_equation::<D>.in_set(AcousticSystems::Momentum),
+            energy_equation::<D>
+                .in_set(AcousticSystems::Kick)
+                .before(super::stages::kick_velocity_half_drift::<D>),
         );
     }
 }
@@ -143,6 +161,7 @@ pub fn systems_of(effect: Effect) -> &'static [&'static str] {
         Effect::ObstacleMotion => &["prescribe_solid_velocities", "track_solid_offsets"],
         Effect::ParticleShifting => &["shift_toward_uniform_spacing"],
         Effect::PressureFloor => &["floor_liquid_pressure"],
+        Effect::AdaptiveSmoothingLength => &["adaptive_smoothing_length"],
     }
 }
 
@@ -178,6 +197,9 @@ impl<const D: usize> Plugin for EffectPlugins<D> {
                 Effect::ObstacleMotion => app.add_plugins(ObstacleMotionPlugin::<D>),
                 Effect::ParticleShifting => app.add_plugins(ParticleShiftingPlugin::<D>),
                 Effect::PressureFloor => app.add_plugins(PressureFloorPlugin::<D>),
+                Effect::AdaptiveSmoothingLength => {
+                    app.add_plugins(AdaptiveSmoothingLengthPlugin::<D>)
+                }
             };
         }
     }
@@ -223,6 +245,33 @@ fn density_reinitialisation<const D: usize>(
     timers.add(Stage::Density, t0);
 }
 
+/// Solves h, ρ and Ω of every fluid particle on the grid just built, rebinning with larger cells
+/// when a support outgrows them, then rebuilds the lists with the new h (the bin stage's lists
+/// were built with the previous step's h).
+fn adaptive_smoothing_length<const D: usize>(
+    mut st: ResMut<SphState<D>>,
+    mut timers: ResMut<StageTimers>,
+    mut work: ResMut<WorkCounters>,
+) {
+    let t0 = Instant::now();
+    let st = &mut *st;
+    let eta = st
+        .scheme
+        .adaptive_eta
+        .expect("the plugin is added only for scenes that name AdaptiveSmoothingLength");
+    loop {
+        let report = solve_smoothing_lengths(&mut st.particles, &st.grid, &st.scheme, eta);
+        if report.outgrown == 0 {
+            break;
+        }
+        super::stages::rebuild_lists(st);
+    }
+    update_pressure(&mut st.particles, &st.scheme);
+    super::stages::rebuild_neighbours(st);
+    work.reinitialisation_pairs += st.neighbours.pair_count() as u64;
+    timers.add(Stage::Density, t0);
+}
+
 fn floor_liquid_pressure<const D: usize>(mut st: ResMut<SphState<D>>) {
     let st = &mut *st;
     if !st.scheme.eos.is_gas() {
@@ -234,9 +283,13 @@ fn floor_liquid_pressure<const D: usize>(mut st: ResMut<SphState<D>>) {
     }
 }
 
-fn energy_equation<const D: usize>(mut st: ResMut<SphState<D>>, mut work: ResMut<WorkCounters>) {
+fn energy_equation<const D: usize>(
+    mut st: ResMut<SphState<D>>,
+    mut work: ResMut<WorkCounters>,
+    dt: Res<super::plugin::SubstepDt>,
+) {
     let st = &mut *st;
-    work.energy_pairs += energy_rates(&mut st.particles, &st.neighbours, &st.scheme);
+    work.energy_pairs += energy_rates(&mut st.particles, &st.neighbours, &st.scheme, dt.0);
 }
 
 fn shift_toward_uniform_spacing<const D: usize>(

@@ -17,6 +17,8 @@ pub fn new_state<const D: usize>(scene: &SceneSpec) -> SphState<D> {
     let (particles, solids) = build_particles::<D>(scene);
     let scheme = scheme::<D>(scene, &solids);
     let n = particles.len();
+    let mut particles = particles;
+    particles.set_smoothing_length(scheme.kernel.h);
     let mut st = SphState {
         particles,
         grid: Default::default(),
@@ -32,17 +34,28 @@ pub fn new_state<const D: usize>(scene: &SceneSpec) -> SphState<D> {
     st
 }
 
-/// Sort, refresh `slot_of_id`, rebuild neighbour lists.
-fn rebuild_lists<const D: usize>(st: &mut SphState<D>) {
-    let support = st.scheme.kernel.support();
+/// Sort, refresh `slot_of_id`, rebuild neighbour lists. Cells hold the kernel support, or under
+/// an adaptive smoothing length the largest particle's support with room to grow.
+pub(crate) fn rebuild_lists<const D: usize>(st: &mut SphState<D>) {
+    let support = if st.scheme.adaptive() {
+        crate::core::smoothing::cell_size_for(crate::core::smoothing::largest_h(&st.particles))
+    } else {
+        st.scheme.kernel.support()
+    };
     st.grid = sort_by_cell(&mut st.particles, support, st.scheme.periodic.as_ref());
     for (k, &id) in st.particles.id.iter().enumerate() {
         st.slot_of_id[id as usize] = k as u32;
     }
+    rebuild_neighbours(st);
+}
+
+/// Neighbour lists from the current grid and smoothing lengths.
+pub(crate) fn rebuild_neighbours<const D: usize>(st: &mut SphState<D>) {
     build_neighbours(
         &st.particles,
         &st.grid,
         &st.scheme.kernel,
+        st.scheme.adaptive(),
         &mut st.neighbours,
     );
 }

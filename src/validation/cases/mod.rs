@@ -6,7 +6,7 @@ mod hydrostatic;
 mod lobovsky;
 mod martin_moyce;
 pub mod series;
-mod sod;
+pub mod shock_tube;
 mod spheric;
 mod taylor_green;
 mod wall_noise;
@@ -19,7 +19,7 @@ use std::path::Path;
 use std::time::Instant;
 
 /// Case names, in report order.
-pub const CASES: [&str; 8] = [
+pub const CASES: [&str; 9] = [
     "martin_moyce",
     "buchner",
     "lobovsky",
@@ -28,6 +28,7 @@ pub const CASES: [&str; 8] = [
     "hydrostatic",
     "taylor_green",
     "wall_noise",
+    "toro_1",
 ];
 
 /// How a case is run: coarse or full resolution, the project root, and extra scene overrides
@@ -119,7 +120,8 @@ pub fn run_case(id: &str, setup: &Setup) -> Result<CaseResult, String> {
         "buchner" => buchner::buchner(setup),
         "lobovsky" => lobovsky::lobovsky(setup),
         "spheric" => spheric::spheric(setup),
-        "sod" => sod::sod(setup),
+        "sod" => shock_tube::shock_tube(setup, shock_tube::ShockTube::sod()),
+        "toro_1" => shock_tube::shock_tube(setup, shock_tube::ShockTube::toro_1()),
         "hydrostatic" => hydrostatic::hydrostatic(setup),
         "taylor_green" => taylor_green::taylor_green(setup),
         "wall_noise" => wall_noise::wall_noise(setup),

@@ -1,0 +1,98 @@
+//! Contract: the ideal-gas branch converges. Bounds are issue 14's, written before the runs:
+//!
+//! - Sod (scenes/sod_shock_tube_1d.ron) and Toro's test 1 (scenes/toro_1_shock_tube_1d.ron) at
+//!   dx = 2.5, 1.25, 0.625, 0.3125 mm: L1(ρ) over the compared range (Sod: the whole tube, walls'
+//!   neighbours included; Toro 1: Toro's [0, 1] of a longer tube) falls at every halving with an
+//!   observed order ≥ 0.6 (above the ½ of a first-order scheme's contact, Banks et al. 2008); the
+//!   mean pressures either side of the contact agree within 1 % at the finest spacing; total
+//!   energy of the closed tube is conserved to 0.5 %.
+//! - Sod at 0.625 mm: the largest density within 0.03 of the closed right end is ≤ 0.131 (5 %
+//!   over the undisturbed 0.125): the walls' mirrored state does not pile the gas up.
+//! - Double rarefaction (Toro's test 2, scenes/double_rarefaction_1d.ron) at dx = 5, 2.5,
+//!   1.25 mm, with no density floor: the density stays positive, and its minimum falls toward
+//!   the exact star density 0.02185 at every halving (its distance to it shrinks).
+//!
+//! Broken once each (2026-12-15): the scene's fixed h (`DensityReinitialisation` instead of
+//! `AdaptiveSmoothingLength`) → Sod orders 0.24, 0.04, 0.02 and the double rarefaction's
+//! minimum stuck near 1/3; energy rate with the start-of-step velocity instead of the mean →
+//! energy drift still within 0.5 % (+0.1 %) but Toro 1's order 0.36 at the finest pair;
+//! `conductivity: 0` → Sod's finest order 0.38.
+
+mod common;
+use sluice::sim::SphState;
+use sluice::validation::cases::shock_tube::{MIN_ORDER, ShockTube, TubeMeasures};
+
+fn run_at(tube: &ShockTube, dx: f64) -> TubeMeasures {
+    let spacing = format!("particle_spacing={dx}");
+    let scene = common::scene(tube.file, &[spacing.as_str()]);
+    let app = common::run(scene, None, |_| {});
+    tube.measure(app.world().resource::<SphState<1>>())
+}
+
+const SPACINGS: [f64; 4] = [0.0025, 0.00125, 0.000625, 0.0003125];
+
+fn converges(tube: ShockTube) -> Vec<TubeMeasures> {
+    let runs: Vec<TubeMeasures> = SPACINGS.iter().map(|&dx| run_at(&tube, dx)).collect();
+    let mut bad = vec![];
+    for (k, m) in runs.iter().enumerate() {
+        println!(
+            "{}: dx {:.3e}: L1 ρ {:.5} u {:.5} p {:.5}, contact jump {:.4}, energy drift {:+.2e}, min ρ {:.4}",
+            tube.id, SPACINGS[k], m.l1[0], m.l1[1], m.l1[2], m.contact_jump, m.energy_drift, m.min_density
+        );
+        if m.energy_drift.abs() > 0.005 {
+            bad.push(format!("energy drift {:+.4} at dx {}", m.energy_drift, SPACINGS[k]));
+        }
+    }
+    for k in 1..runs.len() {
+        let order = (runs[k - 1].l1[0] / runs[k].l1[0]).log2();
+        println!("{}: order {:.2} between dx {} and {}", tube.id, order, SPACINGS[k - 1], SPACINGS[k]);
+        if !(order >= MIN_ORDER) {
+            bad.push(format!("order {order:.2} < {MIN_ORDER} between dx {} and {}", SPACINGS[k - 1], SPACINGS[k]));
+        }
+    }
+    let finest = runs.last().unwrap();
+    if finest.contact_jump > 0.01 {
+        bad.push(format!("contact pressure jump {:.4} > 1 % at the finest dx", finest.contact_jump));
+    }
+    assert!(bad.is_empty(), "{}: {}", tube.id, bad.join("; "));
+    runs
+}
+
+#[test]
+fn sod_converges_with_order_at_least_0_6_and_keeps_the_closed_end_undisturbed() {
+    let runs = converges(ShockTube::sod());
+    let at_0625 = runs[2].end_excess.expect("Sod has a quiet end");
+    println!("sod: density change within 0.03 of the right end at 0.625 mm: {at_0625:+.4}");
+    assert!(0.125 * (1.0 + at_0625) <= 0.131, "gas piles up at the closed end: {at_0625:+.4}");
+}
+
+#[test]
+fn toro_test_1_converges_with_order_at_least_0_6() {
+    converges(ShockTube::toro_1());
+}
+
+#[test]
+fn double_rarefaction_approaches_the_near_vacuum_without_a_floor() {
+    let tube = ShockTube::double_rarefaction();
+    let exact = tube.star_density_left();
+    assert!((exact - 0.02185).abs() < 1e-4, "exact star density {exact}");
+    let mins: Vec<f64> = [0.005, 0.0025, 0.00125]
+        .iter()
+        .map(|&dx| {
+            let m = run_at(&tube, dx);
+            println!(
+                "double rarefaction: dx {dx}: min ρ {:.5} (exact {exact:.5}), L1 ρ {:.5}, energy drift {:+.2e}",
+                m.min_density, m.l1[0], m.energy_drift
+            );
+            assert!(m.min_density > 0.0, "density not positive at dx {dx}");
+            assert!(m.energy_drift.abs() < 0.005, "energy drift {} at dx {dx}", m.energy_drift);
+            m.min_density
+        })
+        .collect();
+    for w in mins.windows(2) {
+        assert!(
+            (w[1] - exact).abs() < (w[0] - exact).abs(),
+            "minimum density does not approach {exact}: {mins:?}"
+        );
+    }
+}
