@@ -37,7 +37,8 @@ pub struct RunArgs {
         conflicts_with = "headless"
     )]
     pub screenshot: Option<PathBuf>,
-    /// Stop at this simulated time [s] instead of the scene's end_time.
+    /// Run to this simulated time [s] instead of the scene's end_time (earlier or later; a
+    /// positive, finite number).
     #[arg(long)]
     pub until: Option<f64>,
     /// Output directory (default out/<scene name>).
@@ -62,6 +63,14 @@ pub struct RunArgs {
 
 /// Runs `args`; returns the process exit code.
 pub fn run(args: &RunArgs) -> i32 {
+    // Checked before anything is read or written: a run to a time that is not a positive number
+    // has no meaning (`--until=-1` used to run one step and exit 0, `--until nan` was ignored).
+    if let Some(t) = args.until
+        && !(t.is_finite() && t > 0.0)
+    {
+        eprintln!("error: --until must be a positive, finite simulated time in seconds, got {t}");
+        return 2;
+    }
     if let Some(dir) = &args.resume {
         return match checkpoint::read(dir) {
             Ok(ck) => match ck.scene.dimension {
@@ -198,10 +207,13 @@ fn run_dim<const D: usize>(
     args: &RunArgs,
     resume: Option<checkpoint::Checkpoint>,
 ) -> i32 {
-    let mut end = args
-        .until
-        .map(|u| u.min(scene.end_time))
-        .unwrap_or(scene.end_time);
+    // --until replaces end_time, later as well as earlier (the clock's end is what the last
+    // step lands on).
+    let mut scene = scene;
+    if let Some(u) = args.until {
+        scene.end_time = u;
+    }
+    let mut end = scene.end_time;
     let name = scene.name.clone();
     let format = scene.output.format;
     let mut app = headless_app(scene, args.threads);
@@ -215,9 +227,12 @@ fn run_dim<const D: usize>(
             eprintln!("error: cannot resume: {e}");
             return 2;
         }
-        // The run continues to where the interrupted one was going.
-        let saved_end = app.world().resource::<SimClock>().end_time;
-        end = args.until.map(|u| u.min(saved_end)).unwrap_or(saved_end);
+        // The run continues to where the interrupted one was going, or to --until.
+        let mut clock = app.world_mut().resource_mut::<SimClock>();
+        if let Some(u) = args.until {
+            clock.end_time = u;
+        }
+        end = clock.end_time;
     }
     let n = app
         .world()

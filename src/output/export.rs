@@ -70,7 +70,7 @@ fn write_frame<const D: usize>(
         FrameFormat::Vtu => (format!("frame_{k:05}.vtu"), frames::vtu(&st.particles, gas)),
         FrameFormat::Csv => (
             format!("frame_{k:05}.csv"),
-            frames::csv(&st.particles, gas).into_bytes(),
+            frames::csv(&st.particles, gas, clock.time).into_bytes(),
         ),
     };
     let result = write_atomic(&settings.dir.join(&name), &bytes).and_then(|_| {

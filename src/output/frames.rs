@@ -116,9 +116,10 @@ pub fn csv_index(frames: &[(f64, String)]) -> String {
     s
 }
 
-/// One CSV row per particle: kind, position, velocity, ρ, p (and e for gases).
-pub fn csv<const D: usize>(p: &Particles<D>, gas: bool) -> String {
-    let mut s = String::from("kind,id,x,y,z,vx,vy,vz,density,pressure");
+/// One CSV row per particle: the frame's time, kind, position, velocity, ρ, p (and e for
+/// gases). The time is a column, not a comment, so the file stands on its own in any CSV reader.
+pub fn csv<const D: usize>(p: &Particles<D>, gas: bool, time: f64) -> String {
+    let mut s = String::from("time_s,kind,id,x,y,z,vx,vy,vz,density,pressure");
     s.push_str(if gas { ",internal_energy\n" } else { "\n" });
     for i in 0..p.len() {
         let kind = match p.kind[i] {
@@ -128,7 +129,7 @@ pub fn csv<const D: usize>(p: &Particles<D>, gas: bool) -> String {
         let (x, v) = (p.pos[i].to_xyz(), p.vel[i].to_xyz());
         let _ = write!(
             s,
-            "{kind},{},{},{},{},{},{},{},{},{}",
+            "{time},{kind},{},{},{},{},{},{},{},{},{}",
             p.id[i], x[0], x[1], x[2], v[0], v[1], v[2], p.rho[i], p.p[i]
         );
         if gas {

@@ -400,6 +400,20 @@ pub fn build_particles<const D: usize>(s: &SceneSpec) -> (Particles<D>, Vec<Soli
             step[k] = (hi[k] - lo[k]) / counts[k] as f32;
         }
         let block_volume: f32 = step.0.iter().product();
+        // ĝ in f64: sqrt(g²) = |g| exactly, so an axis-aligned gravity gives ĝ = ±1 exactly.
+        let g_norm = s.gravity.iter().map(|g| g * g).sum::<f64>().sqrt();
+        let mut g_unit = Vect::<D>::ZERO;
+        if dr.gravity_magnitude > 0.0 {
+            for k in 0..D {
+                g_unit[k] = (s.gravity[k] / g_norm) as f32;
+            }
+        }
+        let mut top_corner = hi;
+        for k in 0..D {
+            if g_unit[k] > 0.0 {
+                top_corner[k] = lo[k];
+            }
+        }
         let jitter = b.jitter.unwrap_or(0.0) as f32 * dx;
         let mut seed = 0x9e37_79b9_7f4a_7c15u64 ^ parts.len() as u64;
         let total: usize = counts.iter().product();
@@ -426,8 +440,14 @@ pub fn build_particles<const D: usize>(s: &SceneSpec) -> (Particles<D>, Vec<Soli
                 let p = b.pressure.unwrap_or(1.0) as f32;
                 (rho, p, eos.energy_for_state(rho, p))
             } else {
-                // Start in hydrostatic balance below the block's own top.
-                let depth = (hi[D - 1] - x[D - 1]).max(0.0);
+                // Start in hydrostatic balance below the block's own top *along gravity*: the
+                // depth is measured along ĝ from the block's corner furthest against it, so a
+                // flow driven along x starts with its pressure gradient along x (with g along
+                // the last axis this is the block's top face, hi − x, bit for bit).
+                let depth = (0..D)
+                    .map(|k| g_unit[k] * (x[k] - top_corner[k]))
+                    .sum::<f32>()
+                    .max(0.0);
                 let p = rho0 * dr.gravity_magnitude * depth;
                 (eos.density_for_pressure(p), p, 0.0)
             };

@@ -77,9 +77,13 @@ pub fn pressure_at<const D: usize>(st: &SphState<D>, x: Vect<D>) -> f64 {
     if den > 0.1 { num / den } else { 0.0 }
 }
 
-/// Wet length along the vertical line through horizontal position `at`: samples every dx/2 whose
-/// kernel-interpolated fluid fraction is at least one half. Spray above a gap counts only for its
-/// own thickness, which is what a resistive wave gauge measures.
+/// Wet length along the vertical line through horizontal position `at`: the parts of the line
+/// where the kernel-interpolated fluid fraction φ is at least one half. φ is sampled every dx/2
+/// and each crossing of ½ is placed by linear interpolation between the two samples around it,
+/// so the height moves continuously with the surface instead of in steps of dx/2 (issue 15).
+/// The half-step below the first sample counts as wet when that sample is (the floor is there).
+/// Spray above a gap counts only for its own thickness, which is what a resistive wave gauge
+/// measures.
 pub fn water_height_at<const D: usize>(st: &SphState<D>, at: &[f64]) -> f64 {
     let dx = st.dx;
     let (lo, hi) = vertical_range(st);
@@ -88,17 +92,28 @@ pub fn water_height_at<const D: usize>(st: &SphState<D>, at: &[f64]) -> f64 {
     for k in 0..D - 1 {
         x[k] = at[k] as f32;
     }
-    let n = ((hi - lo) / step).ceil() as usize;
-    let mut wet = 0usize;
-    for s in 0..n {
-        x[D - 1] = lo + (s as f32 + 0.5) * step;
-        let mut phi = 0.0f32;
-        for_fluid_near(&st.particles, &st.grid, &st.scheme, x, |_, w| phi += w);
-        if phi >= 0.5 {
-            wet += 1;
-        }
+    let n = ((hi - lo) / step).ceil() as usize + 1;
+    let phi: Vec<f64> = (0..n)
+        .map(|s| {
+            x[D - 1] = lo + (s as f32 + 0.5) * step;
+            let mut phi = 0.0f32;
+            for_fluid_near(&st.particles, &st.grid, &st.scheme, x, |_, w| phi += w);
+            phi as f64
+        })
+        .collect();
+    let step = step as f64;
+    let mut wet = if phi.first().is_some_and(|&p| p >= 0.5) { 0.5 * step } else { 0.0 };
+    for w in phi.windows(2) {
+        let (a, b) = (w[0], w[1]);
+        wet += match (a >= 0.5, b >= 0.5) {
+            (true, true) => step,
+            (false, false) => 0.0,
+            // One end wet: the wet part runs from that end to where φ = ½.
+            (true, false) => step * (a - 0.5) / (a - b),
+            (false, true) => step * (b - 0.5) / (b - a),
+        };
     }
-    wet as f64 * step as f64
+    wet
 }
 
 /// Vertical extent to scan: the tank floor (or lowest fluid) to the highest fluid particle.

@@ -53,14 +53,14 @@ const STUDIES: [StudyPlan; 6] = [
         case: "sod",
         metric: Some("L1(ρ)"),
         full: &[
-            "particle_spacing=0.005,0.0025,0.00125",
-            r#"kernel="CubicSpline","WendlandC2""#,
+            "particle_spacing=0.0025,0.00125,0.000625,0.0003125",
+            r#"effects=["EnergyEquation","AdaptiveSmoothingLength"],["EnergyEquation","DensityReinitialisation"]"#,
         ],
         quick: &[
-            "particle_spacing=0.005,0.0025",
-            r#"kernel="CubicSpline","WendlandC2""#,
+            "particle_spacing=0.0025,0.00125",
+            r#"effects=["EnergyEquation","AdaptiveSmoothingLength"],["EnergyEquation","DensityReinitialisation"]"#,
         ],
-        about: "Sod's shock tube against the exact Riemann solution: L1 of density, dominated by the smeared shock and contact; first order at best for any scheme with discontinuities.",
+        about: "Sod's shock tube against the exact Riemann solution: L1 of density over the whole tube, with the smoothing length solved from the density (AdaptiveSmoothingLength, the scene's choice) against the fixed h = 2dx₀ (density summation each step). With the fixed h the rarefied gas loses its neighbours and the error stalls; the adaptive h costs about twice the time steps (the compressed gas has the smaller h) and the Newton solve.",
     },
     StudyPlan {
         name: "buchner",
