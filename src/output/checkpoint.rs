@@ -212,6 +212,11 @@ impl Checkpoint {
             st.slot_of_id[id as usize] = k as u32;
         }
         st.particles = p;
+        // The app may run a different set of effects than the one that saved (the sandbox
+        // toggles effects by rebuilding from a checkpoint): what an absent effect wrote goes.
+        let effects = world.resource::<ActiveScene>().0.effects.clone();
+        let mut st = world.resource_mut::<SphState<D>>();
+        crate::sim::effects::clear_data_of_absent_effects(&mut st, &effects);
         st.initial_energy = h.initial_energy;
         for (o, saved) in st.solid_offsets.iter_mut().zip(&h.solid_offsets) {
             *o = Vect::from_slice(&saved.iter().map(|&x| x as f64).collect::<Vec<_>>());

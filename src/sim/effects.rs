@@ -165,6 +165,30 @@ pub fn systems_of(effect: Effect) -> &'static [&'static str] {
     }
 }
 
+/// Resets the particle data that only an effect writes, for every effect not in `effects`: an
+/// effect's data must not outlive its plugin. Viscosity's held acceleration `acc_prior` (else
+/// the last viscous acceleration would be added every sub-step after Viscosity is switched off),
+/// KernelCorrection's matrices (identity), AdaptiveSmoothingLength's h and Ω (the kernel's h,
+/// 1), EnergyEquation's rate de/dt. Called when a checkpoint is restored into an app.
+pub fn clear_data_of_absent_effects<const D: usize>(st: &mut SphState<D>, effects: &[Effect]) {
+    use crate::core::vector::{Mat, Vect};
+    let absent = |e: Effect| !effects.contains(&e);
+    let h = st.scheme.kernel.h;
+    let p = &mut st.particles;
+    if absent(Effect::Viscosity) {
+        p.acc_prior.iter_mut().for_each(|a| *a = Vect::ZERO);
+    }
+    if absent(Effect::KernelCorrection) {
+        p.correction.iter_mut().for_each(|b| *b = Mat::IDENTITY);
+    }
+    if absent(Effect::AdaptiveSmoothingLength) {
+        p.set_smoothing_length(h);
+    }
+    if absent(Effect::EnergyEquation) {
+        p.de.iter_mut().for_each(|d| *d = 0.0);
+    }
+}
+
 /// The effect plugins a scene names.
 pub struct EffectPlugins<const D: usize> {
     effects: Vec<Effect>,

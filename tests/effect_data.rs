@@ -1,0 +1,59 @@
+//! Contract (issue 16 item 3): an effect's data do not outlive it. A run with Viscosity and
+//! KernelCorrection is checkpointed and restored into the same scene without them (what the
+//! sandbox does when an effect is switched off): its held viscous acceleration must be zero and
+//! its correction matrices the identity, before and after the next step (no plugin is left to
+//! write them).
+//! Broken once (2026-12-15): without `clear_data_of_absent_effects` the restored acc_prior kept
+//! the last viscous acceleration (largest 0.002 m/s² here) and was added every sub-step: the
+//! test fails at "acc_prior survived the restore".
+
+mod common;
+use sluice::core::vector::{Mat, Vect};
+use sluice::output::checkpoint::{decode, encode, state_hash};
+use sluice::sim::app::ready;
+use sluice::sim::{SphState, headless_app};
+
+#[test]
+fn switching_viscosity_and_correction_off_clears_what_they_wrote() {
+    let with = common::scene("dam_break_obstacle_2d.ron", &["particle_spacing=0.02"]);
+    assert!(with.effects.iter().any(|e| format!("{e:?}") == "Viscosity"));
+    let mut app = common::run(with.clone(), Some(0.05), |_| {});
+    let held = app
+        .world()
+        .resource::<SphState<2>>()
+        .particles
+        .acc_prior
+        .iter()
+        .map(|a| a.norm())
+        .fold(0.0f32, f32::max);
+    assert!(held > 0.0, "the viscous run holds an acceleration to clear");
+    let bytes = encode::<2>(app.world_mut()).unwrap();
+    let mut without = with.clone();
+    without
+        .effects
+        .retain(|e| !matches!(format!("{e:?}").as_str(), "Viscosity" | "KernelCorrection"));
+    let mut b = headless_app(without, None);
+    ready(&mut b);
+    let ck = decode(bytes, std::path::Path::new("memory")).unwrap();
+    ck.restore::<2>(b.world_mut()).unwrap();
+    // The saved clock ended at 0.05 s; the restored run goes on.
+    b.world_mut().resource_mut::<sluice::sim::SimClock>().end_time = 1.0;
+    let check = |b: &bevy::prelude::App, when: &str| {
+        let p = &b.world().resource::<SphState<2>>().particles;
+        assert!(p.acc_prior.iter().all(|a| *a == Vect::ZERO), "acc_prior survived {when}");
+        assert!(p.correction.iter().all(|m| *m == Mat::IDENTITY), "correction survived {when}");
+    };
+    check(&b, "the restore");
+    let before = state_hash(b.world().resource::<SphState<2>>());
+    // Update until one advection step has run (the first update runs the startup systems).
+    let t0 = b.world().resource::<sluice::sim::SimClock>().time;
+    for _ in 0..10 {
+        b.update();
+        if b.world().resource::<sluice::sim::SimClock>().time > t0 {
+            break;
+        }
+    }
+    assert_ne!(before, state_hash(b.world().resource::<SphState<2>>()), "the app stepped");
+    check(&b, "the next step");
+    println!("largest held viscous acceleration cleared: {held:.4} m/s²");
+}
