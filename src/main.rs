@@ -23,6 +23,7 @@ fn main() {
                 headless: false,
                 frames: None,
                 screenshot: None,
+                scene_spacing: false,
                 until: None,
                 out: None,
                 overrides: vec![],

@@ -37,6 +37,12 @@ pub struct RunArgs {
         conflicts_with = "headless"
     )]
     pub screenshot: Option<PathBuf>,
+    /// Window: run at the scene's own particle spacing instead of the coarser one chosen for
+    /// watching (by default the window measures the first steps and coarsens the spacing until a
+    /// simulated second costs at most 30 s of wall time here; the headless run always uses the
+    /// scene's).
+    #[arg(long, conflicts_with = "headless")]
+    pub scene_spacing: bool,
     /// Run to this simulated time [s] instead of the scene's end_time (earlier or later; a
     /// positive, finite number).
     #[arg(long)]
@@ -151,6 +157,7 @@ fn run_window(scene: SceneSpec, scene_path: &Path, args: &RunArgs) -> i32 {
         threads: args.threads,
         frames: args.frames,
         screenshot: args.screenshot.clone(),
+        scene_spacing: args.scene_spacing,
     })
 }
 

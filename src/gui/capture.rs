@@ -22,6 +22,8 @@ struct Capture {
     requested_at: Option<u32>,
     done: bool,
     saved: Option<Result<PathBuf, String>>,
+    /// Wall clock and simulated time of the first frame that showed the simulation running.
+    sim_from: Option<(Instant, f64)>,
 }
 
 /// Frames not timed at the start: the first ones build render pipelines and fonts.
@@ -37,6 +39,7 @@ impl Plugin for CapturePlugin {
             requested_at: None,
             done: false,
             saved: None,
+            sim_from: None,
         })
         .add_observer(on_captured)
         .add_systems(Last, count_frames);
@@ -65,12 +68,18 @@ fn count_frames(
     mut commands: Commands,
     mut cap: ResMut<Capture>,
     view: Res<SimView>,
+    spacing: Res<super::WindowSpacing>,
     mut exit: MessageWriter<AppExit>,
 ) {
     if cap.done {
         return;
     }
     cap.count += 1;
+    if cap.sim_from.is_none()
+        && let Some(f) = view.frame.as_ref().filter(|f| f.running())
+    {
+        cap.sim_from = Some((Instant::now(), f.time));
+    }
     if cap.count == WARM_UP_FRAMES.min(cap.frames) {
         cap.timed_from = Some((Instant::now(), cap.count));
     }
@@ -104,6 +113,30 @@ fn count_frames(
             "simulation: {} particles, t = {:.4} s, {} advection steps, {:.1} ms per step on the simulation thread, {:.3}x real time",
             d.particles, f.time, f.advection_steps, step_ms, d.achieved_speed
         );
+        // The pace the window kept, against the headless cost measured at startup at the same
+        // spacing (issue 15: the window should keep ≥ 70 % of headless throughput).
+        if let Some((w0, t0)) = cap.sim_from {
+            let (wall, sim) = (w0.elapsed().as_secs_f64(), f.time - t0);
+            let window_cost = wall / sim.max(1e-12);
+            let mut line = format!(
+                "pace: simulated {sim:.4} s in {wall:.1} s of wall time ({:.2} simulated s per wall minute)",
+                60.0 * sim / wall.max(1e-12)
+            );
+            if let Some(r) = &spacing.0
+                && r.scene_name == f.scene_name
+            {
+                let rung = &r.rungs[r.chosen];
+                if (rung.dx - f.dx as f64).abs() < 1e-6 * rung.dx && rung.measured {
+                    line.push_str(&format!(
+                        "; headless at dx = {}: {:.1} s per simulated s (measured at startup) → the window keeps {:.0} % of headless throughput",
+                        crate::sandbox::resolution::mm(rung.dx),
+                        rung.cost,
+                        100.0 * rung.cost / window_cost
+                    ));
+                }
+            }
+            println!("{line}");
+        }
     } else {
         println!("simulation: no frame received");
     }

@@ -22,7 +22,14 @@ pub struct WindowOptions {
     pub threads: Option<usize>,
     pub frames: Option<u32>,
     pub screenshot: Option<PathBuf>,
+    /// Run at the scene's spacing instead of the one chosen for watching.
+    pub scene_spacing: bool,
 }
+
+/// The window's resolution choice, for the panel and the capture report (None: the scene's own
+/// spacing was asked for).
+#[derive(Resource, Clone, Debug, Default)]
+pub struct WindowSpacing(pub Option<crate::sandbox::resolution::WindowResolution>);
 
 /// Why no window can open here, if so: no X display to talk to (this build speaks X11 only).
 pub fn no_display_reason() -> Option<String> {
@@ -79,12 +86,24 @@ pub fn run_window(opts: WindowOptions) -> i32 {
         .num_threads(budget)
         .start_handler(|_| lower_priority())
         .build_global();
+    // Measured before the window opens, with every core (issue 15: the window plays the dam
+    // break while you watch; the headless run keeps the scene's spacing).
+    let mut scene = opts.scene;
+    let spacing = if opts.scene_spacing {
+        None
+    } else {
+        let r = crate::sandbox::resolution::choose(&scene, Some(budget));
+        eprintln!("sluice: {}", r.summary());
+        scene = crate::sandbox::resolution::at_spacing(&scene, r.chosen_dx());
+        Some(r)
+    };
     let mut app = App::new();
+    app.insert_resource(WindowSpacing(spacing));
     app.add_plugins(
         DefaultPlugins
             .set(WindowPlugin {
                 primary_window: Some(Window {
-                    title: format!("Sluice — {}", opts.scene.name),
+                    title: format!("Sluice — {}", scene.name),
                     resolution: window_size().into(),
                     ..default()
                 }),
@@ -97,7 +116,7 @@ pub fn run_window(opts: WindowOptions) -> i32 {
     .add_plugins(FrameTimeDiagnosticsPlugin::default())
     .add_plugins(EguiPlugin::default())
     .add_plugins(SandboxPlugin {
-        scene: opts.scene,
+        scene,
         path: opts.path,
         threads: sim_threads,
         thread_setup: Some(lower_priority),

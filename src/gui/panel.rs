@@ -12,7 +12,7 @@ use crate::sim::SimStatus;
 use bevy::diagnostic::{DiagnosticsStore, FrameTimeDiagnosticsPlugin};
 use bevy::prelude::*;
 use bevy_egui::{EguiContexts, EguiPrimaryContextPass, egui};
-use egui_plot::{Legend, Line, Plot, PlotPoints, Points};
+use egui_plot::{Line, Plot, PlotPoints, Points};
 use std::path::PathBuf;
 
 /// Panel state that is not simulation state.
@@ -63,6 +63,7 @@ fn panel(
     mut watch: ResMut<SceneWatch>,
     diagnostics: Res<DiagnosticsStore>,
     link: Res<crate::sandbox::SimLink>,
+    spacing: Res<super::WindowSpacing>,
     mut out: MessageWriter<SandboxCommand>,
 ) -> Result {
     if let Some(ms) = diagnostics
@@ -109,6 +110,7 @@ fn panel(
                     ui.colored_label(egui::Color32::RED, format!("simulation stopped: {msg}"));
                 }
                 run_section(ui, &frame, &mut send);
+                resolution_section(ui, &frame, spacing.0.as_ref(), &mut send);
                 view_section(ui, &frame, &mut edited, &range);
                 ui.collapsing("Parameters", |ui| params_section(ui, &frame, &mut send));
                 ui.collapsing("Effects", |ui| effects_section(ui, &frame, &mut send));
@@ -175,6 +177,56 @@ fn scene_section(
     if let Some(n) = &frame.notice {
         ui.colored_label(egui::Color32::from_rgb(255, 200, 90), n);
     }
+}
+
+/// The particle spacing the window runs at, and the ladder to respawn at another: the scene's
+/// own spacing and coarser ones, each with its particle count and expected cost per simulated
+/// second (measured at startup where marked, else scaled by particles × steps).
+fn resolution_section(
+    ui: &mut egui::Ui,
+    frame: &Frame,
+    choice: Option<&crate::sandbox::resolution::WindowResolution>,
+    send: &mut impl FnMut(SandboxCommand),
+) {
+    use crate::sandbox::resolution::mm;
+    let current = frame.dx as f64;
+    let Some(r) = choice.filter(|r| r.scene_name == frame.scene_name) else {
+        ui.label(format!("dx = {} (the scene's)", mm(current)));
+        return;
+    };
+    let scene_dx = r.scene_dx;
+    ui.horizontal(|ui| {
+        if (current - scene_dx).abs() > 1e-9 * scene_dx {
+            ui.label(format!(
+                "dx = {} for the window; scene: {} —",
+                mm(current),
+                mm(scene_dx)
+            ));
+            if ui.button("use the scene's").clicked() {
+                send(SandboxCommand::SetSpacing(scene_dx));
+            }
+        } else {
+            ui.label(format!("dx = {} (the scene's)", mm(current)));
+        }
+    });
+    egui::ComboBox::from_label("resolution")
+        .selected_text(mm(current))
+        .width(220.0)
+        .show_ui(ui, |ui| {
+            for rung in &r.rungs {
+                let text = format!(
+                    "{} · {} particles · ~{:.0} s per sim s{}",
+                    mm(rung.dx),
+                    rung.particles,
+                    rung.cost / crate::sandbox::resolution::WINDOW_SHARE,
+                    if rung.measured { " (measured)" } else { "" }
+                );
+                let selected = (rung.dx - current).abs() < 1e-9 * rung.dx;
+                if ui.selectable_label(selected, text).clicked() && !selected {
+                    send(SandboxCommand::SetSpacing(rung.dx));
+                }
+            }
+        });
 }
 
 fn run_section(ui: &mut egui::Ui, frame: &Frame, send: &mut impl FnMut(SandboxCommand)) {
@@ -576,15 +628,20 @@ fn plots(ui: &mut egui::Ui, frame: &Frame) {
         ui.horizontal(|ui| {
             for p in &frame.probes {
                 ui.vertical(|ui| {
-                    ui.label(format!("{} [{}]", p.name, p.unit));
-                    let mut plot = Plot::new(format!("probe-{}", p.name))
+                    // The caption carries the legend, above the plot, so it never covers a curve.
+                    let caption = crate::sandbox::frame::plot_caption(p);
+                    ui.horizontal(|ui| {
+                        ui.label(caption.title);
+                        for (label, reference) in caption.legend {
+                            let colour = if reference { REFERENCE_COLOUR } else { SLUICE_COLOUR };
+                            ui.colored_label(colour, format!("● {label}"));
+                        }
+                    });
+                    let plot = Plot::new(format!("probe-{}", p.name))
                         .width(width)
                         .height(height)
                         .x_axis_label("t [s]")
                         .show_background(false);
-                    if p.reference.is_some() {
-                        plot = plot.legend(Legend::default().position(egui_plot::Corner::LeftTop));
-                    }
                     plot.show(ui, |pu| {
                         if let Some(r) = &p.reference {
                             let upto = frame.time.max(0.05) * 1.5;
@@ -595,17 +652,28 @@ fn plots(ui: &mut egui::Ui, frame: &Frame) {
                             pu.points(
                                 Points::new(p.reference_label.clone(), PlotPoints::from(pts))
                                     .radius(1.5)
-                                    .color(egui::Color32::from_rgb(240, 160, 60)),
+                                    .color(REFERENCE_COLOUR),
                             );
                         }
                         let pts: Vec<[f64; 2]> = thin(&p.points, 2000);
-                        pu.line(Line::new("Sluice", PlotPoints::from(pts)));
+                        pu.line(Line::new("Sluice", PlotPoints::from(pts)).color(SLUICE_COLOUR));
+                        if let Some(note) = &caption.note {
+                            pu.text(egui_plot::Text::new(
+                                "note",
+                                egui_plot::PlotPoint::new(0.0, 0.0),
+                                note.clone(),
+                            ));
+                        }
                     });
                 });
             }
         });
     });
 }
+
+/// Colours of the live plots' two series.
+const REFERENCE_COLOUR: egui::Color32 = egui::Color32::from_rgb(240, 160, 60);
+const SLUICE_COLOUR: egui::Color32 = egui::Color32::from_rgb(100, 170, 255);
 
 /// At most `n` points of a series (every k-th), so long runs stay cheap to plot.
 fn thin(points: &[[f64; 2]], n: usize) -> Vec<[f64; 2]> {

@@ -48,6 +48,8 @@ pub enum SandboxCommand {
     EndDrag,
     /// Write the edited scene (obstacles where they were dragged) to a RON file.
     Save(PathBuf),
+    /// Restart the (edited) scene at this particle spacing [m] (the panel's resolution control).
+    SetSpacing(f64),
     /// Replace the scene (scene picker, or the open file changed on disk).
     Load {
         scene: Box<SceneSpec>,

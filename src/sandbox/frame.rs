@@ -127,3 +127,68 @@ impl Frame {
         self.status == SimStatus::Running
     }
 }
+
+/// What a live plot shows around its curves: the title, the legend (label, whether it is the
+/// reference series) drawn *above* the plot so it can never cover a curve, and a note when the
+/// data have not started.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PlotCaption {
+    pub title: String,
+    pub legend: Vec<(String, bool)>,
+    pub note: Option<String>,
+}
+
+/// The caption of probe `p`'s plot. A single series needs no legend; a series with no samples,
+/// or only zeros (a pressure sensor the water has not reached), says so instead of drawing an
+/// empty frame that reads as a broken plot.
+pub fn plot_caption(p: &ProbeView) -> PlotCaption {
+    let legend = if p.reference.is_some() {
+        vec![(p.reference_label.clone(), true), ("Sluice".to_string(), false)]
+    } else {
+        vec![]
+    };
+    let note = if p.points.is_empty() {
+        Some("no samples yet".to_string())
+    } else if p.points.iter().all(|q| q[1] == 0.0) {
+        Some(format!(
+            "0 so far (t ≤ {:.3} s): the flow has not reached this probe",
+            p.points.last().map_or(0.0, |q| q[0])
+        ))
+    } else {
+        None
+    };
+    PlotCaption {
+        title: format!("{} [{}]", p.name, p.unit),
+        legend,
+        note,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    //! Contract (issue 15 item 4): a plot's legend is part of its caption, never inside the plot
+    //! area (so it cannot cover the curves), and lists both series where there is a reference;
+    //! a plot whose data have not started says so.
+    use super::*;
+
+    fn probe(points: Vec<[f64; 2]>, reference: bool) -> ProbeView {
+        ProbeView {
+            name: "P1".into(),
+            unit: "Pa",
+            points,
+            reference: reference.then(|| Arc::new(vec![[0.0, 1.0]])),
+            reference_label: "experiment".into(),
+        }
+    }
+
+    #[test]
+    fn legends_sit_in_the_caption_and_empty_plots_say_why() {
+        let c = plot_caption(&probe(vec![[0.0, 0.0], [0.1, 5.0]], true));
+        assert_eq!(c.legend, vec![("experiment".into(), true), ("Sluice".into(), false)]);
+        assert_eq!(c.note, None);
+        assert!(plot_caption(&probe(vec![[0.0, 1.0]], false)).legend.is_empty());
+        assert_eq!(plot_caption(&probe(vec![], false)).note.as_deref(), Some("no samples yet"));
+        let waiting = plot_caption(&probe(vec![[0.0, 0.0], [0.2, 0.0]], true));
+        assert!(waiting.note.unwrap().contains("not reached"));
+    }
+}

@@ -269,6 +269,10 @@ impl SimHost {
                     },
                 );
             }
+            SandboxCommand::SetSpacing(dx) => {
+                let scene = crate::sandbox::resolution::at_spacing(&self.edited_scene(), dx);
+                self.restart_if_valid(scene);
+            }
             SandboxCommand::Load { scene, path } => self.restart(*scene, path),
         }
     }

@@ -10,6 +10,7 @@ pub mod host;
 pub mod link;
 pub mod reference;
 pub mod reload;
+pub mod resolution;
 
 pub use commands::{Param, SandboxCommand};
 pub use frame::{Frame, ParticleField, ProbeView, SolidView};

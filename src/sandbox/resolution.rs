@@ -1,0 +1,201 @@
+//! The window's particle spacing: the scene's own, coarsened until a simulated second costs at
+//! most a wall-time budget on this machine (measured on the first steps, not guessed), and the
+//! ladder of spacings the panel offers, each with its particle count and expected cost.
+//! The headless run never comes here: it always uses the scene's spacing.
+
+use crate::scene::SceneSpec;
+use crate::scene::build::build_particles;
+use crate::sim::{SimClock, SimStatus, headless_app};
+use std::time::{Duration, Instant};
+
+/// Wall seconds one simulated second may cost in the window (issue 15: a 1 s dam break is
+/// watched in about half a minute).
+pub const WINDOW_BUDGET_S: f64 = 30.0;
+/// The share of headless throughput the window keeps while drawing (measured: README's window
+/// table); the headless cost aimed for is the budget times this.
+pub const WINDOW_SHARE: f64 = 0.7;
+/// Coarsening factors offered, from the scene's spacing up.
+pub const COARSENING: [f64; 7] = [1.0, 1.5, 2.0, 3.0, 4.0, 6.0, 8.0];
+/// Scenes larger than this are not measured at their own spacing (building and stepping them
+/// would keep the window from opening for minutes); the measurement starts at the first rung
+/// below it.
+const MEASURE_LIMIT: usize = 400_000;
+/// Wall time spent measuring one spacing (after one warm-up step).
+const MEASURE_BUDGET: Duration = Duration::from_millis(1200);
+
+/// One spacing the window can run at.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Rung {
+    pub dx: f64,
+    pub particles: usize,
+    /// Expected headless wall seconds per simulated second.
+    pub cost: f64,
+    /// Whether `cost` was measured at this spacing (else scaled from a measured one).
+    pub measured: bool,
+}
+
+/// The window's choice and what it offers.
+#[derive(Clone, Debug, PartialEq)]
+pub struct WindowResolution {
+    pub scene_name: String,
+    pub scene_dx: f64,
+    pub rungs: Vec<Rung>,
+    /// Index of the rung the window opens at.
+    pub chosen: usize,
+}
+
+impl WindowResolution {
+    pub fn chosen_dx(&self) -> f64 {
+        self.rungs[self.chosen].dx
+    }
+
+    /// "dx = 6 mm for the window; scene: 2 mm" (or that the scene's own spacing is used).
+    pub fn summary(&self) -> String {
+        let r = &self.rungs[self.chosen];
+        if self.chosen == 0 {
+            format!(
+                "dx = {} (the scene's): about {:.0} s per simulated second",
+                mm(self.scene_dx),
+                r.cost
+            )
+        } else {
+            format!(
+                "dx = {} for the window; scene: {} (about {:.0} s per simulated second here, the scene's {:.0} s)",
+                mm(r.dx),
+                mm(self.scene_dx),
+                r.cost,
+                self.rungs[0].cost
+            )
+        }
+    }
+}
+
+/// A length in millimetres, as the panel prints spacings.
+pub fn mm(dx: f64) -> String {
+    let v = format!("{:.3}", dx * 1000.0);
+    format!("{} mm", v.trim_end_matches('0').trim_end_matches('.'))
+}
+
+/// `scene` at spacing `dx`.
+pub fn at_spacing(scene: &SceneSpec, dx: f64) -> SceneSpec {
+    let mut s = scene.clone();
+    s.particle_spacing = dx;
+    s
+}
+
+/// Particles the scene builds.
+pub fn particle_count(scene: &SceneSpec) -> usize {
+    match scene.dimension {
+        1 => build_particles::<1>(scene).0.len(),
+        2 => build_particles::<2>(scene).0.len(),
+        3 => build_particles::<3>(scene).0.len(),
+        d => panic!("scene validation admits dimensions 1–3, got {d}"),
+    }
+}
+
+/// Headless wall seconds per simulated second of `scene`, from its first steps: one warm-up
+/// step, then steps until `MEASURE_BUDGET` has passed (at least two). None if the run stops
+/// (finished or failed) before two steps.
+pub fn measure_cost(scene: &SceneSpec, threads: Option<usize>) -> Option<f64> {
+    let mut app = headless_app(scene.clone(), threads);
+    crate::sim::app::ready(&mut app);
+    let time = |app: &bevy::prelude::App| app.world().resource::<SimClock>().time;
+    let running =
+        |app: &bevy::prelude::App| *app.world().resource::<SimStatus>() == SimStatus::Running;
+    // Warm-up: the startup systems and the first advection step.
+    for _ in 0..10 {
+        app.update();
+        if time(&app) > 0.0 || !running(&app) {
+            break;
+        }
+    }
+    let (t0, w0) = (time(&app), Instant::now());
+    let mut steps = 0;
+    while running(&app) && (steps < 2 || w0.elapsed() < MEASURE_BUDGET) {
+        app.update();
+        steps += 1;
+    }
+    let sim = time(&app) - t0;
+    (steps >= 2 && sim > 0.0).then(|| w0.elapsed().as_secs_f64() / sim)
+}
+
+/// Picks the window's spacing for `scene`: the finest rung whose cost, measured or scaled from
+/// the nearest measurement by particles × steps (cost ∝ N/dx, as Δt ∝ h), fits
+/// `WINDOW_BUDGET_S · WINDOW_SHARE`; the pick itself is then measured, and if it does not fit,
+/// the next coarser rung is taken (once).
+pub fn choose(scene: &SceneSpec, threads: Option<usize>) -> WindowResolution {
+    let target = WINDOW_BUDGET_S * WINDOW_SHARE;
+    let mut rungs: Vec<Rung> = COARSENING
+        .iter()
+        .map(|f| {
+            let dx = scene.particle_spacing * f;
+            Rung {
+                dx,
+                particles: particle_count(&at_spacing(scene, dx)),
+                cost: f64::NAN,
+                measured: false,
+            }
+        })
+        .collect();
+    let first = rungs
+        .iter()
+        .position(|r| r.particles <= MEASURE_LIMIT)
+        .unwrap_or(rungs.len() - 1);
+    let measure_at = |rungs: &mut Vec<Rung>, k: usize| {
+        if let Some(c) = measure_cost(&at_spacing(scene, rungs[k].dx), threads) {
+            rungs[k].cost = c;
+            rungs[k].measured = true;
+            scale_from(rungs, k);
+        }
+    };
+    measure_at(&mut rungs, first);
+    let fits = |rungs: &Vec<Rung>| {
+        rungs
+            .iter()
+            .position(|r| r.cost <= target)
+            .unwrap_or(rungs.len() - 1)
+    };
+    let mut chosen = fits(&rungs);
+    if !rungs[chosen].measured {
+        measure_at(&mut rungs, chosen);
+        if !(rungs[chosen].cost <= target) && chosen + 1 < rungs.len() {
+            chosen += 1;
+        }
+    }
+    WindowResolution {
+        scene_name: scene.name.clone(),
+        scene_dx: scene.particle_spacing,
+        rungs,
+        chosen,
+    }
+}
+
+/// Fills every unmeasured rung's cost from rung `k`'s measurement: cost ∝ N / dx.
+fn scale_from(rungs: &mut [Rung], k: usize) {
+    let (n, dx, c) = (rungs[k].particles as f64, rungs[k].dx, rungs[k].cost);
+    for r in rungs.iter_mut().filter(|r| !r.measured) {
+        r.cost = c * (r.particles as f64 / n) * (dx / r.dx);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    //! Contract: the scaling fills unmeasured rungs by N/dx from the measured one and keeps
+    //! measured costs; spacings print as the panel shows them.
+    use super::*;
+
+    #[test]
+    fn costs_scale_by_particles_over_spacing() {
+        let mut rungs = vec![
+            Rung { dx: 0.002, particles: 40_000, cost: f64::NAN, measured: false },
+            Rung { dx: 0.004, particles: 10_000, cost: 10.0, measured: true },
+            Rung { dx: 0.008, particles: 2_500, cost: f64::NAN, measured: false },
+        ];
+        scale_from(&mut rungs, 1);
+        assert!((rungs[0].cost - 80.0).abs() < 1e-9);
+        assert!((rungs[1].cost - 10.0).abs() < 1e-9);
+        assert!((rungs[2].cost - 1.25).abs() < 1e-9);
+        assert_eq!(mm(0.002), "2 mm");
+        assert_eq!(mm(0.0025), "2.5 mm");
+    }
+}
