@@ -244,6 +244,7 @@ fn the_plugin_forwards_messages_and_reloads_the_edited_file() {
         path: Some(path.clone()),
         threads: Some(1),
         thread_setup: None,
+        pool: None,
     });
     app.update();
     app.world_mut()

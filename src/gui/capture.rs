@@ -22,8 +22,10 @@ struct Capture {
     requested_at: Option<u32>,
     done: bool,
     saved: Option<Result<PathBuf, String>>,
-    /// Wall clock and simulated time of the first frame that showed the simulation running.
+    /// Wall clock and simulated time of the first and the latest frame that showed the
+    /// simulation running (a run that finishes before the capture ends is timed to its end).
     sim_from: Option<(Instant, f64)>,
+    sim_last: Option<(Instant, f64)>,
 }
 
 /// Frames not timed at the start: the first ones build render pipelines and fonts.
@@ -40,6 +42,7 @@ impl Plugin for CapturePlugin {
             done: false,
             saved: None,
             sim_from: None,
+            sim_last: None,
         })
         .add_observer(on_captured)
         .add_systems(Last, count_frames);
@@ -75,10 +78,12 @@ fn count_frames(
         return;
     }
     cap.count += 1;
-    if cap.sim_from.is_none()
-        && let Some(f) = view.frame.as_ref().filter(|f| f.running())
-    {
-        cap.sim_from = Some((Instant::now(), f.time));
+    if let Some(f) = view.frame.as_ref().filter(|f| f.running()) {
+        let now = (Instant::now(), f.time);
+        cap.sim_from.get_or_insert(now);
+        if cap.sim_last.is_none_or(|(_, t)| f.time > t) {
+            cap.sim_last = Some(now);
+        }
     }
     if cap.count == WARM_UP_FRAMES.min(cap.frames) {
         cap.timed_from = Some((Instant::now(), cap.count));
@@ -115,8 +120,8 @@ fn count_frames(
         );
         // The pace the window kept, against the headless cost measured at startup at the same
         // spacing (issue 15: the window should keep ≥ 70 % of headless throughput).
-        if let Some((w0, t0)) = cap.sim_from {
-            let (wall, sim) = (w0.elapsed().as_secs_f64(), f.time - t0);
+        if let (Some((w0, t0)), Some((w1, t1))) = (cap.sim_from, cap.sim_last) {
+            let (wall, sim) = (w1.duration_since(w0).as_secs_f64(), t1 - t0);
             let window_cost = wall / sim.max(1e-12);
             let mut line = format!(
                 "pace: simulated {sim:.4} s in {wall:.1} s of wall time ({:.2} simulated s per wall minute)",
@@ -128,11 +133,17 @@ fn count_frames(
                 let rung = &r.rungs[r.chosen];
                 if (rung.dx - f.dx as f64).abs() < 1e-6 * rung.dx && rung.measured {
                     line.push_str(&format!(
-                        "; headless at dx = {}: {:.1} s per simulated s (measured at startup) → the window keeps {:.0} % of headless throughput",
+                        "; headless at dx = {} (measured at startup): {:.1} s per simulated s on the window's solver pool → the window keeps {:.0} % of it",
                         crate::sandbox::resolution::mm(rung.dx),
                         rung.cost,
                         100.0 * rung.cost / window_cost
                     ));
+                    if let Some(all) = r.all_cores_cost {
+                        line.push_str(&format!(
+                            "; {all:.1} s on every core → {:.0} % of all-core headless throughput",
+                            100.0 * all / window_cost
+                        ));
+                    }
                 }
             }
             println!("{line}");

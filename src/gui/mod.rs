@@ -78,13 +78,27 @@ pub fn run_window(opts: WindowOptions) -> i32 {
         .threads
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
         .max(1);
-    // One budget: the solver's rayon pool and bevy's task pools share `budget` threads. The
-    // solver's threads run at a lower priority, so drawing and the panel get the cores first and
-    // the simulation takes what is left (it then runs slower than real time and says so).
-    let sim_threads = Some(budget);
+    // One budget: the renderer keeps one core, the solver's rayon pool takes the rest
+    // (at least one thread), at a lower priority, so drawing and the panel come first. With the
+    // pool on every core the solver's fork-join loops waited on threads the renderer had
+    // preempted (a nice-15 thread next to nice-0 ones gets a few per cent of a core): the window
+    // kept 17 % of headless throughput in 2D; with one solver thread fewer it keeps all of what
+    // that pool can do.
+    let solver = budget.saturating_sub(1).max(1);
+    // (Confining the renderer to the core the solver leaves — bevy's task pools and llvmpipe's
+    // LP_NUM_THREADS at 1 — was tried: 27.7 fps instead of 31 and no gain for the solver.)
+    let sim_threads = Some(solver);
+    let pool = std::sync::Arc::new(
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(solver)
+            .thread_name(|k| format!("sluice-solver-{k}"))
+            .start_handler(|_| lower_priority())
+            .build()
+            .expect("the solver's thread pool"),
+    );
+    // The global pool (every core) only measures the all-core reference below.
     let _ = rayon::ThreadPoolBuilder::new()
         .num_threads(budget)
-        .start_handler(|_| lower_priority())
         .build_global();
     // Measured before the window opens, with every core (issue 15: the window plays the dam
     // break while you watch; the headless run keeps the scene's spacing).
@@ -92,12 +106,25 @@ pub fn run_window(opts: WindowOptions) -> i32 {
     let spacing = if opts.scene_spacing {
         None
     } else {
-        let r = crate::sandbox::resolution::choose(&scene, Some(budget));
+        // Measured on the solver's own pool, as the window will run it.
+        let mut r = pool.install(|| crate::sandbox::resolution::choose(&scene, sim_threads));
+        // What the same spacing does headless on every core, for the share the window reports.
+        let at = crate::sandbox::resolution::at_spacing(&scene, r.chosen_dx());
+        r.all_cores_cost = crate::sandbox::resolution::measure_cost(&at, Some(budget));
         eprintln!("sluice: {}", r.summary());
         scene = crate::sandbox::resolution::at_spacing(&scene, r.chosen_dx());
         Some(r)
     };
     let mut app = App::new();
+    // A frame every 36 ms (or at once on input), not as fast as it can: the render thread idles
+    // between frames and the solver gets that share of the cores. Continuous updates drew ~37 fps
+    // and, with the rest controller holding frames under 28 ms, left the solver 4 % of its
+    // headless throughput at the window's resolution.
+    let every = crate::sandbox::link::FRAME_INTERVAL_WINDOW;
+    app.insert_resource(bevy::winit::WinitSettings {
+        focused_mode: bevy::winit::UpdateMode::reactive(every),
+        unfocused_mode: bevy::winit::UpdateMode::reactive(every),
+    });
     app.insert_resource(WindowSpacing(spacing));
     app.add_plugins(
         DefaultPlugins
@@ -120,6 +147,7 @@ pub fn run_window(opts: WindowOptions) -> i32 {
         path: opts.path,
         threads: sim_threads,
         thread_setup: Some(lower_priority),
+        pool: Some(pool),
     })
     .add_plugins((view::ViewPlugin, input::InputPlugin, panel::PanelPlugin));
     if let Some(frames) = opts.frames {

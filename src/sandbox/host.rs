@@ -73,6 +73,9 @@ pub struct SimHost {
 fn build_app(scene: &SceneSpec, threads: Option<usize>) -> App {
     let mut app = headless_app(scene.clone(), threads);
     crate::sim::app::ready(&mut app);
+    // The solver's parallelism is rayon's; the systems run in their fixed order anyway
+    // (bin → density → forces → integrate → diagnostics).
+    crate::sim::app::run_schedules_on_this_thread(&mut app);
     app
 }
 

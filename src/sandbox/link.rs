@@ -36,9 +36,12 @@ pub struct SimLink {
     frame_time_us: Arc<AtomicU32>,
 }
 
-/// Frame time the window aims for [µs]: 36 fps, so that the controller hovering around it keeps
-/// the window above 30 fps.
-const TARGET_FRAME_US: u32 = 28_000;
+/// Longest frame interval the window accepts before the simulation backs off [µs]: 25 fps. The
+/// window itself asks for a frame every `FRAME_INTERVAL_WINDOW` (27.8 fps) and leaves the rest of
+/// each interval to the solver (issue 15: the simulation uses what the frame leaves).
+const TARGET_FRAME_US: u32 = 40_000;
+/// The interval the window's update loop waits between frames (crate::gui sets it).
+pub const FRAME_INTERVAL_WINDOW: Duration = Duration::from_millis(36);
 /// Longest rest after a sub-step, as a multiple of the time it computed.
 const MAX_REST: f64 = 8.0;
 
@@ -65,10 +68,12 @@ impl RestController {
     fn rest_after(&self, spent: Duration) -> Duration {
         let ft = self.frame_time_us.load(Ordering::Relaxed);
         let mut rest = self.rest.lock().expect("rest");
+        // The frame interval never falls below the window's own wait, so "fast enough" is
+        // "within the target", not "below 90 % of it".
         if ft > TARGET_FRAME_US {
             *rest = (*rest + 0.25).min(MAX_REST);
-        } else if ft < TARGET_FRAME_US * 9 / 10 {
-            *rest = (*rest - 0.02).max(0.0);
+        } else {
+            *rest = (*rest - 0.05).max(0.0);
         }
         let d = spent.mul_f64(*rest);
         drop(rest);
@@ -82,11 +87,14 @@ impl RestController {
 impl SimLink {
     /// Starts the simulation thread running `scene`.
     /// `thread_setup` runs first on the new thread (the window lowers its priority there).
+    /// With `pool`, the simulation runs inside that rayon pool (its systems run on the
+    /// simulation thread, so the core's parallel loops use the pool), else on the global one.
     pub fn spawn(
         scene: SceneSpec,
         path: Option<PathBuf>,
         threads: Option<usize>,
         thread_setup: Option<fn()>,
+        pool: Option<Arc<rayon::ThreadPool>>,
     ) -> Self {
         let (tx, rx) = mpsc::channel::<SandboxCommand>();
         let mailbox = Arc::new(Mutex::new(Mailbox::default()));
@@ -100,7 +108,7 @@ impl SimLink {
                     setup();
                 }
                 let mb2 = mb.clone();
-                let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(move || {
+                let run = std::panic::AssertUnwindSafe(move || {
                     let mut host = SimHost::new(scene, path, threads);
                     let publish = |host: &mut SimHost| {
                         let f = Arc::new(host.frame());
@@ -143,7 +151,11 @@ impl SimLink {
                             last = Instant::now();
                         }
                     }
-                }));
+                });
+                let result = match &pool {
+                    Some(p) => p.install(|| std::panic::catch_unwind(run)),
+                    None => std::panic::catch_unwind(run),
+                };
                 if let Err(e) = result {
                     let msg = e
                         .downcast_ref::<String>()
@@ -221,6 +233,8 @@ pub struct SandboxPlugin {
     pub threads: Option<usize>,
     /// Runs first on the simulation thread.
     pub thread_setup: Option<fn()>,
+    /// The rayon pool the solver runs in (None: the global pool).
+    pub pool: Option<Arc<rayon::ThreadPool>>,
 }
 
 impl Plugin for SandboxPlugin {
@@ -230,6 +244,7 @@ impl Plugin for SandboxPlugin {
             self.path.clone(),
             self.threads,
             self.thread_setup,
+            self.pool.clone(),
         ))
         .insert_resource(SceneWatch::new(self.path.clone()))
         .init_resource::<SimView>()

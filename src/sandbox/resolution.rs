@@ -11,9 +11,13 @@ use std::time::{Duration, Instant};
 /// Wall seconds one simulated second may cost in the window (issue 15: a 1 s dam break is
 /// watched in about half a minute).
 pub const WINDOW_BUDGET_S: f64 = 30.0;
-/// The share of headless throughput the window keeps while drawing (measured: README's window
-/// table); the headless cost aimed for is the budget times this.
-pub const WINDOW_SHARE: f64 = 0.7;
+/// The share of the measured headless throughput the window keeps while drawing, as measured
+/// on this 2-core machine under Xvfb with Mesa's llvmpipe: the window measures with its own
+/// solver pool (one core fewer than the machine) and then keeps 34–37 % of that pool's
+/// throughput in 2D, 56–58 % in 3D (README's window table; the software renderer takes more
+/// than the one core it is left). The headless cost aimed for is the budget times the lower
+/// figure, so the *window* stays within the budget.
+pub const WINDOW_SHARE: f64 = 0.35;
 /// Coarsening factors offered, from the scene's spacing up.
 pub const COARSENING: [f64; 7] = [1.0, 1.5, 2.0, 3.0, 4.0, 6.0, 8.0];
 /// Scenes larger than this are not measured at their own spacing (building and stepping them
@@ -42,6 +46,9 @@ pub struct WindowResolution {
     pub rungs: Vec<Rung>,
     /// Index of the rung the window opens at.
     pub chosen: usize,
+    /// Headless cost at the chosen spacing with every core (the window's own measurement uses
+    /// its solver pool), if measured: the reference for the share of throughput the window keeps.
+    pub all_cores_cost: Option<f64>,
 }
 
 impl WindowResolution {
@@ -99,6 +106,9 @@ pub fn particle_count(scene: &SceneSpec) -> usize {
 pub fn measure_cost(scene: &SceneSpec, threads: Option<usize>) -> Option<f64> {
     let mut app = headless_app(scene.clone(), threads);
     crate::sim::app::ready(&mut app);
+    // As the sandbox runs it: systems on this thread, so the rayon pool measured is the
+    // caller's (`ThreadPool::install`).
+    crate::sim::app::run_schedules_on_this_thread(&mut app);
     let time = |app: &bevy::prelude::App| app.world().resource::<SimClock>().time;
     let running =
         |app: &bevy::prelude::App| *app.world().resource::<SimStatus>() == SimStatus::Running;
@@ -119,10 +129,12 @@ pub fn measure_cost(scene: &SceneSpec, threads: Option<usize>) -> Option<f64> {
     (steps >= 2 && sim > 0.0).then(|| w0.elapsed().as_secs_f64() / sim)
 }
 
-/// Picks the window's spacing for `scene`: the finest rung whose cost, measured or scaled from
-/// the nearest measurement by particles × steps (cost ∝ N/dx, as Δt ∝ h), fits
-/// `WINDOW_BUDGET_S · WINDOW_SHARE`; the pick itself is then measured, and if it does not fit,
-/// the next coarser rung is taken (once).
+/// Picks the window's spacing for `scene`: the finest rung whose cost fits
+/// `WINDOW_BUDGET_S · WINDOW_SHARE`, where a rung's cost is measured or, until it is, scaled by
+/// particles × steps (cost ∝ N/dx, as Δt ∝ h) from the nearest measured rung. The pick is always
+/// measured before it is taken: if it does not fit, the costs are rescaled from it and the pick
+/// repeated (at most `MAX_MEASUREMENTS` measurements; small cases scale worse than N/dx, as
+/// fixed per-step costs do not shrink with N).
 pub fn choose(scene: &SceneSpec, threads: Option<usize>) -> WindowResolution {
     let target = WINDOW_BUDGET_S * WINDOW_SHARE;
     let mut rungs: Vec<Rung> = COARSENING
@@ -137,51 +149,59 @@ pub fn choose(scene: &SceneSpec, threads: Option<usize>) -> WindowResolution {
             }
         })
         .collect();
-    let first = rungs
+    let last = rungs.len() - 1;
+    let mut next = rungs
         .iter()
         .position(|r| r.particles <= MEASURE_LIMIT)
-        .unwrap_or(rungs.len() - 1);
-    let measure_at = |rungs: &mut Vec<Rung>, k: usize| {
-        if let Some(c) = measure_cost(&at_spacing(scene, rungs[k].dx), threads) {
-            rungs[k].cost = c;
-            rungs[k].measured = true;
-            scale_from(rungs, k);
+        .unwrap_or(last);
+    let mut chosen = last;
+    for _ in 0..MAX_MEASUREMENTS {
+        match measure_cost(&at_spacing(scene, rungs[next].dx), threads) {
+            Some(c) => {
+                rungs[next].cost = c;
+                rungs[next].measured = true;
+                rescale(&mut rungs);
+            }
+            // A run that stops in its first steps has no cost to show; take the coarsest.
+            None => break,
         }
-    };
-    measure_at(&mut rungs, first);
-    let fits = |rungs: &Vec<Rung>| {
-        rungs
-            .iter()
-            .position(|r| r.cost <= target)
-            .unwrap_or(rungs.len() - 1)
-    };
-    let mut chosen = fits(&rungs);
-    if !rungs[chosen].measured {
-        measure_at(&mut rungs, chosen);
-        if !(rungs[chosen].cost <= target) && chosen + 1 < rungs.len() {
-            chosen += 1;
+        chosen = rungs.iter().position(|r| r.cost <= target).unwrap_or(last);
+        if rungs[chosen].measured {
+            break;
         }
+        next = chosen;
     }
     WindowResolution {
         scene_name: scene.name.clone(),
         scene_dx: scene.particle_spacing,
         rungs,
         chosen,
+        all_cores_cost: None,
     }
 }
 
-/// Fills every unmeasured rung's cost from rung `k`'s measurement: cost ∝ N / dx.
-fn scale_from(rungs: &mut [Rung], k: usize) {
-    let (n, dx, c) = (rungs[k].particles as f64, rungs[k].dx, rungs[k].cost);
-    for r in rungs.iter_mut().filter(|r| !r.measured) {
-        r.cost = c * (r.particles as f64 / n) * (dx / r.dx);
+/// Measurements `choose` may take (each costs `MEASURE_BUDGET` plus building the case).
+const MAX_MEASUREMENTS: usize = 4;
+
+/// Fills every unmeasured rung's cost from the nearest measured rung: cost ∝ N / dx.
+fn rescale(rungs: &mut [Rung]) {
+    let measured: Vec<usize> = (0..rungs.len()).filter(|&k| rungs[k].measured).collect();
+    for i in 0..rungs.len() {
+        if rungs[i].measured {
+            continue;
+        }
+        let Some(&k) = measured.iter().min_by_key(|&&k| k.abs_diff(i)) else {
+            continue;
+        };
+        let (n, dx, c) = (rungs[k].particles as f64, rungs[k].dx, rungs[k].cost);
+        rungs[i].cost = c * (rungs[i].particles as f64 / n) * (dx / rungs[i].dx);
     }
 }
 
 #[cfg(test)]
 mod tests {
-    //! Contract: the scaling fills unmeasured rungs by N/dx from the measured one and keeps
-    //! measured costs; spacings print as the panel shows them.
+    //! Contract: the scaling fills unmeasured rungs by N/dx from the nearest measured one and
+    //! keeps measured costs; spacings print as the panel shows them.
     use super::*;
 
     #[test]
@@ -191,7 +211,7 @@ mod tests {
             Rung { dx: 0.004, particles: 10_000, cost: 10.0, measured: true },
             Rung { dx: 0.008, particles: 2_500, cost: f64::NAN, measured: false },
         ];
-        scale_from(&mut rungs, 1);
+        rescale(&mut rungs);
         assert!((rungs[0].cost - 80.0).abs() < 1e-9);
         assert!((rungs[1].cost - 10.0).abs() < 1e-9);
         assert!((rungs[2].cost - 1.25).abs() < 1e-9);

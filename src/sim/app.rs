@@ -37,6 +37,19 @@ pub fn headless_app(scene: SceneSpec, threads: Option<usize>) -> App {
     app
 }
 
+/// Runs every schedule of `app` on the calling thread, in its fixed order. For an app driven
+/// from its own thread next to another app (the window's sandbox): bevy's task pools are shared
+/// with the window, whose render work holds them; and the core's rayon loops then run in
+/// whatever pool the calling thread is in (`ThreadPool::install`), not the global one.
+pub fn run_schedules_on_this_thread(app: &mut App) {
+    let mut schedules = app
+        .world_mut()
+        .resource_mut::<bevy::ecs::schedule::Schedules>();
+    for (_, schedule) in schedules.iter_mut() {
+        schedule.set_executor(bevy::ecs::schedule::SingleThreadedExecutor::new());
+    }
+}
+
 /// Finishes plugin set-up once (idempotent); `run_headless` calls it, tests that call
 /// `App::update` themselves may too.
 pub fn ready(app: &mut App) {
