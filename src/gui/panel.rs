@@ -195,20 +195,19 @@ fn resolution_section(
         return;
     };
     let scene_dx = r.scene_dx;
-    ui.horizontal(|ui| {
-        if (current - scene_dx).abs() > 1e-9 * scene_dx {
-            ui.label(format!(
-                "dx = {} for the window; scene: {} —",
-                mm(current),
-                mm(scene_dx)
-            ));
-            if ui.button("use the scene's").clicked() {
-                send(SandboxCommand::SetSpacing(scene_dx));
-            }
-        } else {
-            ui.label(format!("dx = {} (the scene's)", mm(current)));
+    if (current - scene_dx).abs() > 1e-9 * scene_dx {
+        // The button on its own line: beside the text it ran past the panel's edge.
+        ui.label(format!(
+            "dx = {} for the window; scene: {} —",
+            mm(current),
+            mm(scene_dx)
+        ));
+        if ui.button("use the scene's").clicked() {
+            send(SandboxCommand::SetSpacing(scene_dx));
         }
-    });
+    } else {
+        ui.label(format!("dx = {} (the scene's)", mm(current)));
+    }
     egui::ComboBox::from_label("resolution")
         .selected_text(mm(current))
         .width(220.0)
@@ -634,7 +633,8 @@ fn plots(ui: &mut egui::Ui, frame: &Frame) {
                         ui.label(caption.title);
                         for (label, reference) in caption.legend {
                             let colour = if reference { REFERENCE_COLOUR } else { SLUICE_COLOUR };
-                            ui.colored_label(colour, format!("● {label}"));
+                            // Coloured text, no symbol: egui's default font has no "●".
+                            ui.colored_label(colour, label);
                         }
                     });
                     let plot = Plot::new(format!("probe-{}", p.name))
