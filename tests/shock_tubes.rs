@@ -96,3 +96,23 @@ fn double_rarefaction_approaches_the_near_vacuum_without_a_floor() {
         );
     }
 }
+
+/// A gas particle with no neighbour inside any support has no solution h: the run stops with a
+/// message naming it instead of growing h without end. Broken once (2026-12-15): without the
+/// cap on rebinning h grew to infinity and the run stopped a step later at the guard, with NaN
+/// position and density and no cause named.
+#[test]
+fn a_particle_alone_stops_the_run_with_a_message() {
+    let mut scene = common::scene("sod_shock_tube_1d.ron", &["particle_spacing=0.01"]);
+    scene.fluid_blocks.truncate(1);
+    scene.fluid_blocks[0].min = vec![0.49];
+    scene.fluid_blocks[0].max = vec![0.5];
+    let mut app = sluice::sim::headless_app(scene, None);
+    match sluice::sim::run_headless(&mut app, Some(0.01), |_| {}) {
+        sluice::sim::SimStatus::Failed(m) => {
+            println!("{m}");
+            assert!(m.contains("finds no neighbours"), "{m}");
+        }
+        other => panic!("a lone particle ran on: {other:?}"),
+    }
+}

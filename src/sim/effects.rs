@@ -276,6 +276,8 @@ fn adaptive_smoothing_length<const D: usize>(
     mut st: ResMut<SphState<D>>,
     mut timers: ResMut<StageTimers>,
     mut work: ResMut<WorkCounters>,
+    clock: Res<SimClock>,
+    mut status: ResMut<SimStatus>,
 ) {
     let t0 = Instant::now();
     let st = &mut *st;
@@ -283,12 +285,35 @@ fn adaptive_smoothing_length<const D: usize>(
         .scheme
         .adaptive_eta
         .expect("the plugin is added only for scenes that name AdaptiveSmoothingLength");
+    // Each rebinning lets h grow by up to 2.5× (×2 per Newton step within cells 1.25× the
+    // largest support): ten are a factor 10⁴, far beyond any gas that still has neighbours. A
+    // particle alone in its domain has no solution h and would grow without end.
+    const MAX_REBINS: usize = 10;
+    let mut rebins = 0;
     loop {
         let report = solve_smoothing_lengths(&mut st.particles, &st.grid, &st.scheme, eta);
         if report.outgrown == 0 {
             break;
         }
+        if rebins == MAX_REBINS {
+            let p = &st.particles;
+            let i = (0..p.len())
+                .filter(|&i| p.kind[i].is_fluid())
+                .max_by(|&a, &b| p.h[a].total_cmp(&p.h[b]))
+                .unwrap_or(0);
+            *status = SimStatus::Failed(format!(
+                "adaptive smoothing length after advection step {} (t = {:.6} s): particle id {} at {:?} finds no neighbours; its h grew to {} (×{:.0} the scene's) without a solution",
+                clock.advection_steps,
+                clock.time,
+                p.id[i],
+                p.pos[i].0,
+                p.h[i],
+                p.h[i] / st.scheme.kernel.h
+            ));
+            break;
+        }
         super::stages::rebuild_lists(st);
+        rebins += 1;
     }
     update_pressure(&mut st.particles, &st.scheme);
     super::stages::rebuild_neighbours(st);
