@@ -8,9 +8,16 @@ use bevy::app::{TaskPoolOptions, TaskPoolPlugin};
 use bevy::prelude::*;
 use bevy::time::TimeUpdateStrategy;
 
-/// The thread budget shared by rayon (the core's loops) and bevy's task pools.
+/// The thread budget shared by rayon (the core's loops) and bevy's task pools: as asked, else
+/// what a Slurm task was allocated (`SLURM_CPUS_PER_TASK`), else every core this process may use.
 pub fn thread_budget(threads: Option<usize>) -> usize {
+    let slurm = || {
+        std::env::var("SLURM_CPUS_PER_TASK")
+            .ok()
+            .and_then(|s| s.trim().parse::<usize>().ok())
+    };
     let n = threads
+        .or_else(slurm)
         .unwrap_or_else(|| {
             std::thread::available_parallelism()
                 .map(|n| n.get())

@@ -7,6 +7,8 @@ pub mod plot;
 pub mod report;
 pub mod seed;
 pub mod study;
+pub mod study_points;
+pub mod study_slurm;
 
 /// One measured number, the tolerance it is held to, and why that tolerance.
 #[derive(Clone, Debug)]

@@ -2,7 +2,7 @@
 //! error metric against its wall time, the Pareto front of that trade-off, and the observed
 //! convergence order of every resolution series.
 
-use super::cases::{SIMULATION_FAILED, Setup, run_case};
+use super::study_points::{PointResult, StudySpec, load_points, run_point};
 use crate::output::files::write_atomic;
 use plotters::prelude::*;
 use std::fmt::Write;
@@ -139,7 +139,8 @@ pub fn order_text(order: Option<f64>) -> String {
     order.map_or("no order (not monotone)".into(), |o| format!("{o:.2}"))
 }
 
-/// Runs the study of `case` over `varies` and writes study.csv, study.md and study.png to `dir`.
+/// Runs the study of `case` over `varies` point by point (the same entry a batch task runs,
+/// [`run_point`]), and writes study.csv, study.md and study.png to `dir` from the point files.
 /// The error is the case's metric whose name contains `metric` (its first metric if `None`).
 pub fn run_study(
     case: &str,
@@ -149,69 +150,56 @@ pub fn run_study(
     root: &Path,
     dir: &Path,
 ) -> Result<Vec<Run>, String> {
-    let combos = cross_product(varies)?;
-    let mut runs = vec![];
-    let mut metric_name = String::new();
-    for (k, settings) in combos.iter().enumerate() {
-        eprintln!("study {}/{}: {}", k + 1, combos.len(), settings.join(" "));
-        let setup = Setup {
-            quick,
-            root,
-            overrides: settings,
-        };
-        let r = match run_case(case, &setup) {
-            Ok(r) => r,
-            Err(e) if e.starts_with(SIMULATION_FAILED) => {
-                // A blown-up run is a result of the study (e.g. a scheme that is unstable at this
-                // resolution), not a reason to lose the others.
-                eprintln!("  failed: {e}");
-                runs.push(Run {
-                    settings: settings.clone(),
-                    error: f64::INFINITY,
-                    wall_s: f64::NAN,
-                    particles: 0,
-                    steps: 0,
-                    dx: f64::NAN,
-                    pareto: false,
-                    failure: Some(e),
-                });
-                continue;
-            }
-            Err(e) => return Err(e),
-        };
-        let m = match metric {
-            None => r.metrics.first().ok_or("the case has no metric")?,
-            Some(name) => r
-                .metrics
-                .iter()
-                .find(|m| m.name.contains(name))
-                .ok_or_else(|| {
-                    let names: Vec<&str> = r.metrics.iter().map(|m| m.name.as_str()).collect();
-                    format!(
-                        "{case} has no metric containing `{name}`; its metrics: {}",
-                        names.join("; ")
-                    )
-                })?,
-        };
-        metric_name = m.name.clone();
-        eprintln!("  {} = {:.4}, {:.1} s wall", m.name, m.value, r.wall_s);
-        runs.push(Run {
-            settings: settings.clone(),
-            error: m.value.abs(),
-            wall_s: r.wall_s,
-            particles: r.particles,
-            steps: r.steps,
-            dx: r.dx,
-            pareto: false,
-            failure: None,
-        });
+    let spec = StudySpec::new(case, varies, metric, quick, root)?;
+    spec.save(dir)?;
+    for index in 0..spec.points.len() {
+        run_point(&spec, index, dir)?;
     }
+    collect(dir)
+}
+
+/// Builds study.csv, study.md and study.png in `dir` from its `study.json` and the results of
+/// every point (an error naming the points still missing).
+pub fn collect(dir: &Path) -> Result<Vec<Run>, String> {
+    let spec = StudySpec::load(dir)?;
+    let points = load_points(&spec, dir)?;
+    let case = spec.case.as_str();
+    let metric_name = points
+        .iter()
+        .find_map(|p| p.metric.clone())
+        .unwrap_or_else(|| "(no run finished)".into());
+    let mut hosts: Vec<(String, usize)> = vec![];
+    for p in points.iter().filter(|p| p.failure.is_none()) {
+        match hosts.iter_mut().find(|h| h.0 == p.host) {
+            Some(h) => h.1 += 1,
+            None => hosts.push((p.host.clone(), 1)),
+        }
+    }
+    let machines = match hosts.as_slice() {
+        [] | [_] => "Wall time measured on one machine, one run at a time".to_owned(),
+        many => format!(
+            "**Wall times come from {} machines** ({}): compare them only within one machine",
+            many.len(),
+            many.iter()
+                .map(|(h, n)| format!("{h}: {n} runs"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+    };
+    let machines = if points.iter().any(|p| p.slurm_job.is_some()) {
+        format!(
+            "{machines}. The points ran as Slurm array tasks, which may have shared a node at the same time"
+        )
+    } else {
+        machines
+    };
+    let mut runs: Vec<Run> = points.into_iter().map(PointResult::into_run).collect();
     mark_pareto(&mut runs);
     let orders = convergence_orders(&runs);
     std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
     let mut csv = String::from("settings,dx,particles,steps,wall_s,error,pareto\n");
     let mut md = format!(
-        "# Study: {case}\n\nError metric: {metric_name}. Wall time measured on this machine (one run at a time).\n\n| settings | dx | particles | steps | wall s | error | Pareto |\n|---|---|---|---|---|---|---|\n"
+        "# Study: {case}\n\nError metric: {metric_name}. {machines}.\n\n| settings | dx | particles | steps | wall s | error | Pareto |\n|---|---|---|---|---|---|---|\n"
     );
     for r in &runs {
         let _ = writeln!(
