@@ -108,13 +108,13 @@ fn effect_toggles_change_the_schedule_and_carry_the_state() {
     assert!(h.time() > t);
     let names = common::system_names(h.app());
     for sys in systems_of(Effect::Viscosity) {
-        assert!(names.iter().any(|n| n.contains(sys)), "{sys} back");
+        assert!(names.iter().any(|n| n.contains(sys.as_str())), "{sys} back");
     }
     h.apply(SandboxCommand::SetEffect(Effect::Viscosity, false));
     h.step();
     let names = common::system_names(h.app());
     for sys in systems_of(Effect::Viscosity) {
-        assert!(!names.iter().any(|n| n.contains(sys)), "{sys} removed");
+        assert!(!names.iter().any(|n| n.contains(sys.as_str())), "{sys} removed");
     }
     assert!(names.iter().any(|n| n.contains("riemann_momentum")));
     assert!(!h.scene().effects.contains(&Effect::Viscosity));

@@ -11,16 +11,36 @@ use crate::core::rates::energy_rates;
 use crate::core::shifting::shift_particles;
 use crate::core::smoothing::solve_smoothing_lengths;
 use crate::core::summation::reinitialise_density;
+use crate::core::vector::{Mat, Vect};
 use crate::core::viscosity::viscous_acceleration;
 use crate::scene::{Effect, SceneSpec};
 use bevy::prelude::*;
 use std::marker::PhantomData;
 use std::time::Instant;
 
+/// What an effect brings to an app: its systems (its `Plugin`) and the particle data only it
+/// writes. One list, [`plugin_for`], maps each [`Effect`] to its plugin; scheduling, the data
+/// reset and [`systems_of`] all go through it.
+pub trait EffectPlugin<const D: usize>: Send + Sync + 'static {
+    /// Adds the effect's systems to `app`.
+    fn install(&self, app: &mut App);
+    /// Resets what only this effect writes, for a run that goes on without it.
+    fn clear_data(&self, _st: &mut SphState<D>) {}
+}
+
 macro_rules! effect_plugin {
-    ($(#[$doc:meta])* $name:ident) => {
+    ($(#[$doc:meta])* $name:ident $(, clears: $clear:expr)?) => {
         $(#[$doc])*
         pub struct $name<const D: usize>;
+        impl<const D: usize> EffectPlugin<D> for $name<D> {
+            fn install(&self, app: &mut App) {
+                app.add_plugins($name::<D>);
+            }
+            $(fn clear_data(&self, st: &mut SphState<D>) {
+                let clear: fn(&mut SphState<D>) = $clear;
+                clear(st)
+            })?
+        }
     };
 }
 
@@ -29,20 +49,24 @@ effect_plugin!(
     GravityPlugin
 );
 effect_plugin!(
-    /// Laminar viscosity, evaluated once per advection step.
-    ViscosityPlugin
+    /// Laminar viscosity, evaluated once per advection step. Its held acceleration `acc_prior`
+    /// is zeroed without it (else the last one would be added every sub-step).
+    ViscosityPlugin,
+    clears: |st| st.particles.acc_prior.iter_mut().for_each(|a| *a = Vect::ZERO)
 );
 effect_plugin!(
-    /// Kernel gradient correction matrices for the continuity equation.
-    KernelCorrectionPlugin
+    /// Kernel gradient correction matrices for the continuity equation (the identity without).
+    KernelCorrectionPlugin,
+    clears: |st| st.particles.correction.iter_mut().for_each(|b| *b = Mat::IDENTITY)
 );
 effect_plugin!(
     /// Free-surface density reinitialisation by summation, once per advection step.
     DensityReinitialisationPlugin
 );
 effect_plugin!(
-    /// Internal-energy equation (ideal gases).
-    EnergyEquationPlugin
+    /// Internal-energy equation (ideal gases); its rate de/dt is zeroed without it.
+    EnergyEquationPlugin,
+    clears: |st| st.particles.de.iter_mut().for_each(|d| *d = 0.0)
 );
 effect_plugin!(
     /// Particle shifting toward uniform spacing, once per advection step after the sub-steps.
@@ -53,13 +77,33 @@ effect_plugin!(
     PressureFloorPlugin
 );
 effect_plugin!(
-    /// Smoothing lengths solved with the summation density once per advection step.
-    AdaptiveSmoothingLengthPlugin
+    /// Smoothing lengths solved with the summation density once per advection step; without
+    /// it every particle has the kernel's h and Ω = 1.
+    AdaptiveSmoothingLengthPlugin,
+    clears: |st| {
+        let h = st.scheme.kernel.h;
+        st.particles.set_smoothing_length(h)
+    }
 );
 effect_plugin!(
     /// Prescribed motion of obstacles: their boundary particles carry the body's velocity.
     ObstacleMotionPlugin
 );
+
+/// The plugin of `effect`: the one place an effect is tied to its systems and data.
+pub fn plugin_for<const D: usize>(effect: Effect) -> Box<dyn EffectPlugin<D>> {
+    match effect {
+        Effect::Gravity => Box::new(GravityPlugin::<D>),
+        Effect::Viscosity => Box::new(ViscosityPlugin::<D>),
+        Effect::KernelCorrection => Box::new(KernelCorrectionPlugin::<D>),
+        Effect::DensityReinitialisation => Box::new(DensityReinitialisationPlugin::<D>),
+        Effect::EnergyEquation => Box::new(EnergyEquationPlugin::<D>),
+        Effect::ObstacleMotion => Box::new(ObstacleMotionPlugin::<D>),
+        Effect::ParticleShifting => Box::new(ParticleShiftingPlugin::<D>),
+        Effect::PressureFloor => Box::new(PressureFloorPlugin::<D>),
+        Effect::AdaptiveSmoothingLength => Box::new(AdaptiveSmoothingLengthPlugin::<D>),
+    }
+}
 
 impl<const D: usize> Plugin for GravityPlugin<D> {
     fn build(&self, app: &mut App) {
@@ -150,42 +194,48 @@ impl<const D: usize> Plugin for ParticleShiftingPlugin<D> {
     }
 }
 
-/// The systems an effect adds (function names), for tests and diagnostics that inspect a schedule.
-pub fn systems_of(effect: Effect) -> &'static [&'static str] {
-    match effect {
-        Effect::Gravity => &["apply_gravity"],
-        Effect::Viscosity => &["viscous_forces"],
-        Effect::KernelCorrection => &["kernel_correction"],
-        Effect::DensityReinitialisation => &["density_reinitialisation"],
-        Effect::EnergyEquation => &["energy_equation"],
-        Effect::ObstacleMotion => &["prescribe_solid_velocities", "track_solid_offsets"],
-        Effect::ParticleShifting => &["shift_toward_uniform_spacing"],
-        Effect::PressureFloor => &["floor_liquid_pressure"],
-        Effect::AdaptiveSmoothingLength => &["adaptive_smoothing_length"],
-    }
+/// The systems an effect's plugin adds (function names without path or generics), read from
+/// the schedules of an app that holds that plugin alone: for tests and diagnostics that inspect
+/// a schedule, never a list kept by hand.
+pub fn systems_of(effect: Effect) -> Vec<String> {
+    let with = scheduled_systems(Some(effect));
+    // What an app has without any effect (bevy's own bookkeeping) is not the effect's.
+    let without = scheduled_systems(None);
+    with.into_iter().filter(|n| !without.contains(n)).collect()
 }
 
-/// Resets the particle data that only an effect writes, for every effect not in `effects`: an
-/// effect's data must not outlive its plugin. Viscosity's held acceleration `acc_prior` (else
-/// the last viscous acceleration would be added every sub-step after Viscosity is switched off),
-/// KernelCorrection's matrices (identity), AdaptiveSmoothingLength's h and Ω (the kernel's h,
-/// 1), EnergyEquation's rate de/dt. Called when a checkpoint is restored into an app.
+/// The system names in FixedUpdate and the acoustic sub-step of an app holding only `effect`.
+fn scheduled_systems(effect: Option<Effect>) -> Vec<String> {
+    let mut app = App::empty();
+    app.init_schedule(FixedUpdate).init_schedule(AcousticSchedule);
+    if let Some(e) = effect {
+        plugin_for::<2>(e).install(&mut app);
+    }
+    app.world_mut()
+        .resource_scope(|world, mut schedules: Mut<bevy::ecs::schedule::Schedules>| {
+            let mut names = vec![];
+            for (_, schedule) in schedules.iter_mut() {
+                schedule
+                    .initialize(world)
+                    .expect("an effect's systems form a valid schedule");
+                for (_, system) in schedule.systems().expect("initialised above") {
+                    let full = system.name().as_string();
+                    let path = full.split('<').next().unwrap_or(&full);
+                    names.push(path.rsplit("::").next().unwrap_or(path).to_owned());
+                }
+            }
+            names.sort();
+            names.dedup();
+            names
+        })
+}
+
+/// Resets the particle data that only an effect writes, for every effect not in `effects`:
+/// an effect's data must not outlive its plugin. Called when a checkpoint is restored into an
+/// app (the sandbox toggles effects by rebuilding from one).
 pub fn clear_data_of_absent_effects<const D: usize>(st: &mut SphState<D>, effects: &[Effect]) {
-    use crate::core::vector::{Mat, Vect};
-    let absent = |e: Effect| !effects.contains(&e);
-    let h = st.scheme.kernel.h;
-    let p = &mut st.particles;
-    if absent(Effect::Viscosity) {
-        p.acc_prior.iter_mut().for_each(|a| *a = Vect::ZERO);
-    }
-    if absent(Effect::KernelCorrection) {
-        p.correction.iter_mut().for_each(|b| *b = Mat::IDENTITY);
-    }
-    if absent(Effect::AdaptiveSmoothingLength) {
-        p.set_smoothing_length(h);
-    }
-    if absent(Effect::EnergyEquation) {
-        p.de.iter_mut().for_each(|d| *d = 0.0);
+    for e in Effect::ALL.into_iter().filter(|e| !effects.contains(e)) {
+        plugin_for::<D>(e).clear_data(st);
     }
 }
 
@@ -209,22 +259,8 @@ impl<const D: usize> EffectPlugins<D> {
 
 impl<const D: usize> Plugin for EffectPlugins<D> {
     fn build(&self, app: &mut App) {
-        for e in &self.effects {
-            match e {
-                Effect::Gravity => app.add_plugins(GravityPlugin::<D>),
-                Effect::Viscosity => app.add_plugins(ViscosityPlugin::<D>),
-                Effect::KernelCorrection => app.add_plugins(KernelCorrectionPlugin::<D>),
-                Effect::DensityReinitialisation => {
-                    app.add_plugins(DensityReinitialisationPlugin::<D>)
-                }
-                Effect::EnergyEquation => app.add_plugins(EnergyEquationPlugin::<D>),
-                Effect::ObstacleMotion => app.add_plugins(ObstacleMotionPlugin::<D>),
-                Effect::ParticleShifting => app.add_plugins(ParticleShiftingPlugin::<D>),
-                Effect::PressureFloor => app.add_plugins(PressureFloorPlugin::<D>),
-                Effect::AdaptiveSmoothingLength => {
-                    app.add_plugins(AdaptiveSmoothingLengthPlugin::<D>)
-                }
-            };
+        for &e in &self.effects {
+            plugin_for::<D>(e).install(app);
         }
     }
 }
