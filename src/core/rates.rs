@@ -52,13 +52,13 @@ pub fn peers<const D: usize>(parts: &Particles<D>) -> Vec<Peer<D>> {
 /// wall's mirrored state exceeds p_i by ρ_i times this (the hydrostatic and inertial head between
 /// the fluid particle and the wall particle).
 #[inline(always)]
-pub fn wall_lift<const D: usize>(scheme: &Scheme<D>, owner: u16, pair: &Pair<D>) -> f32 {
+pub fn wall_lift<const D: usize>(scheme: &Scheme<D>, owner: u16, e: Vect<D>, r: f32) -> f32 {
     let a_w = scheme
         .solids
         .get(owner as usize)
         .map(|s| s.acceleration)
         .unwrap_or(Vect::ZERO);
-    (scheme.gravity - a_w).dot(pair.e) * pair.r
+    (scheme.gravity - a_w).dot(e) * r
 }
 
 /// Solves the pair problem of fluid particle `me` with neighbour `pair` (mirrored if a wall);
@@ -89,7 +89,7 @@ fn solve_pair<const D: usize>(
         let head = scheme.gravity.dot(pair.e) * pair.r;
         (other.vel, other.p, other.rho, other.c, -0.5 * (me.rho + other.rho) * head)
     } else {
-        let lift = wall_lift(scheme, other.owner, pair);
+        let lift = wall_lift(scheme, other.owner, pair.e, pair.r);
         let p_w = match scheme.riemann.wall_pressure {
             WallPressure::Clamped => me.p.max(0.0) + me.rho * lift.max(0.0),
             WallPressure::Extrapolated => (me.p + me.rho * lift).max(0.0),
@@ -157,17 +157,18 @@ fn gather<const D: usize, T: Send + Sync + Copy>(
 /// symmetric in i and j, so momentum and (with the energy rate below) total energy are conserved.
 /// A wall particle mirrors i (ρ_j = ρ_i, h_j = h_i, Ω_j = Ω_i, m_j = ρ_i V_j).
 struct GradH<'a> {
-    kernel: Kernel,
     h: &'a [f32],
     omega: &'a [f32],
+    /// Each particle's kernel at its own h, built once per pass (not once per pair).
+    kernels: Vec<Kernel>,
 }
 
 impl<'p> GradH<'p> {
     fn of<const D: usize>(h: &'p [f32], omega: &'p [f32], scheme: &Scheme<D>) -> Option<Self> {
         scheme.adaptive().then(|| GradH {
-            kernel: scheme.kernel,
             h,
             omega,
+            kernels: h.par_iter().map(|&h| scheme.kernel.with_h(h)).collect(),
         })
     }
 
@@ -177,7 +178,13 @@ impl<'p> GradH<'p> {
         0.5 * (self.h[i] + self.h[pair.j as usize])
     }
 
-    /// w_ij with dv_i/dt = −Σ_j p* w_ij e_ij.
+    /// The kernel slope of the pair's other side at its own h_j (pair.dw is i's, at h_i).
+    #[inline(always)]
+    fn other_slope<const D: usize>(&self, pair: &Pair<D>) -> f32 {
+        -self.kernels[pair.j as usize].derivative(pair.r)
+    }
+
+    /// w_ij with dv_i/dt = −Σ_j p* w_ij e_ij; `dw_j` is [`Self::other_slope`].
     #[inline(always)]
     fn momentum_weight<const D: usize>(
         &self,
@@ -185,13 +192,13 @@ impl<'p> GradH<'p> {
         me: &Peer<D>,
         other: &Peer<D>,
         pair: &Pair<D>,
+        dw_j: f32,
     ) -> f32 {
         let own = pair.dw / (self.omega[i] * me.rho);
         if other.owner != FLUID {
             return 2.0 * other.vol * own;
         }
         let j = pair.j as usize;
-        let dw_j = -self.kernel.with_h(self.h[j]).derivative(pair.r);
         let m_j = other.vol * other.rho;
         m_j * (own / me.rho + dw_j / (self.omega[j] * other.rho * other.rho))
     }
@@ -222,7 +229,7 @@ pub fn momentum_rates<const D: usize>(
         if let Some(g) = &grad_h {
             for pair in pairs {
                 let (star, _, _) = solve_pair(&peers, normals, scheme, me, pair, g.pair_h(i, pair));
-                let w = g.momentum_weight(i, me, &peers[pair.j as usize], pair);
+                let w = g.momentum_weight(i, me, &peers[pair.j as usize], pair, g.other_slope(pair));
                 force += pair.e * (w * star.p_star);
             }
             return -force;
@@ -318,9 +325,9 @@ pub fn energy_rates<const D: usize>(
         if let Some(g) = &grad_h {
             for pair in pairs {
                 let (star, rel, _) = solve_pair(&peers, normals, scheme, me, pair, g.pair_h(i, pair));
-                let w = g.momentum_weight(i, me, &peers[pair.j as usize], pair);
+                let dw_j = g.other_slope(pair);
+                let w = g.momentum_weight(i, me, &peers[pair.j as usize], pair, dw_j);
                 sum += w * star.p_star * (rel + half_kick).dot(pair.e);
-                let dw_j = -g.kernel.with_h(g.h[pair.j as usize]).derivative(pair.r);
                 sum += conduction(i, me, pair, 0.5 * (pair.dw + dw_j));
             }
             return sum;

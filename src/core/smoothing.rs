@@ -13,7 +13,7 @@
 //! "scatter" halves of Price 2012 eq. 35), so momentum and energy stay exactly conserved.
 //! A wall particle mirrors the fluid particle it faces, so it enters with that particle's h.
 
-use super::grid::{CellGrid, Pair};
+use super::grid::CellGrid;
 use super::kernel::Kernel;
 use super::particles::{Kind, Particles};
 use super::rates::wall_lift;
@@ -90,13 +90,7 @@ fn density_at<const D: usize>(
                 sf_h += parts.mass[j] * w_h;
             }
             Kind::Boundary(owner) => {
-                let pair = Pair {
-                    j: j as u32,
-                    r,
-                    dw: 0.0,
-                    e: d / r,
-                };
-                let v = parts.mass[j] / parts.rho[j] * (1.0 + wall_lift(scheme, owner, &pair) * inv_c2);
+                let v = parts.mass[j] / parts.rho[j] * (1.0 + wall_lift(scheme, owner, d / r, r) * inv_c2);
                 sw += v * w;
                 sw_h += v * w_h;
             }

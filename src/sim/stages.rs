@@ -37,6 +37,12 @@ pub fn new_state<const D: usize>(scene: &SceneSpec) -> SphState<D> {
 /// Sort, refresh `slot_of_id`, rebuild neighbour lists. Cells hold the kernel support, or under
 /// an adaptive smoothing length the largest particle's support with room to grow.
 pub(crate) fn rebuild_lists<const D: usize>(st: &mut SphState<D>) {
+    rebin(st);
+    rebuild_neighbours(st);
+}
+
+/// Sort into cells and refresh `slot_of_id`; the neighbour lists are left to the caller.
+pub(crate) fn rebin<const D: usize>(st: &mut SphState<D>) {
     let support = if st.scheme.adaptive() {
         crate::core::smoothing::cell_size_for(crate::core::smoothing::largest_h(&st.particles))
     } else {
@@ -46,7 +52,6 @@ pub(crate) fn rebuild_lists<const D: usize>(st: &mut SphState<D>) {
     for (k, &id) in st.particles.id.iter().enumerate() {
         st.slot_of_id[id as usize] = k as u32;
     }
-    rebuild_neighbours(st);
 }
 
 /// Neighbour lists from the current grid and smoothing lengths.
@@ -60,15 +65,21 @@ pub(crate) fn rebuild_neighbours<const D: usize>(st: &mut SphState<D>) {
     );
 }
 
-/// Bin: counting sort into cells and neighbour lists with frozen pair geometry.
+/// Bin: counting sort into cells and neighbour lists with frozen pair geometry. Under an adaptive
+/// smoothing length only the sort: the lists need this step's h, which the smoothing-length
+/// effect solves on these cells and then builds the lists with (they would be built twice).
 pub fn bin_and_list<const D: usize>(
     mut st: ResMut<SphState<D>>,
     mut timers: ResMut<StageTimers>,
     mut work: ResMut<WorkCounters>,
 ) {
     let t0 = Instant::now();
-    rebuild_lists(&mut st);
-    work.neighbour_pairs += st.neighbours.pair_count() as u64;
+    if st.scheme.adaptive() {
+        rebin(&mut st);
+    } else {
+        rebuild_lists(&mut st);
+        work.neighbour_pairs += st.neighbours.pair_count() as u64;
+    }
     timers.add(Stage::Bin, t0);
 }
 
