@@ -7,6 +7,8 @@
 //! - a dragged obstacle moves and its boundary particles carry its velocity;
 //! - adding/deleting an obstacle restarts with it; saving writes RON that loads back to the same
 //!   scene (a round trip); a scene that fails validation is refused with the field named;
+//! - the inspector's particle is read through its entity (`ParticleState`), current after every
+//!   step and the same as the core's arrays;
 //! - through `SandboxPlugin` (messages in, frames out) the same commands reach the simulation
 //!   thread, and editing the scene file reloads it or reports the parse error with its line.
 
@@ -46,6 +48,45 @@ fn run_controls_pause_step_and_reset() {
     assert_eq!(h.status(), SimStatus::Paused, "reset keeps the run state");
     h.apply(SandboxCommand::TogglePause);
     assert_eq!(h.status(), SimStatus::Running);
+}
+
+#[test]
+fn the_inspector_reads_the_particle_through_its_entity() {
+    let mut h = host();
+    h.apply(SandboxCommand::Pause);
+    assert!(h.frame().inspected.is_none());
+    let id = {
+        let st = h.app().world().resource::<SphState<2>>();
+        let k = (0..st.particles.len())
+            .find(|&k| st.particles.kind[k].is_fluid())
+            .unwrap();
+        st.particles.id[k]
+    };
+    h.apply(SandboxCommand::Inspect(Some(id)));
+    for _ in 0..3 {
+        h.step();
+        let seen = h.frame().inspected.expect("an inspected particle");
+        let st = h.app().world().resource::<SphState<2>>();
+        let k = st.slot_of_id[id as usize] as usize;
+        assert_eq!(seen.id, id);
+        assert!(seen.fluid);
+        assert_eq!(
+            seen.state.position[..2],
+            st.particles.pos[k].0,
+            "current, not a step late"
+        );
+        assert_eq!(seen.state.pressure, st.particles.p[k]);
+        assert_eq!(
+            h.app()
+                .world()
+                .get::<sluice::sim::entities::Particle>(seen.entity)
+                .unwrap()
+                .id,
+            id
+        );
+    }
+    h.apply(SandboxCommand::Inspect(None));
+    assert!(h.frame().inspected.is_none());
 }
 
 #[test]
@@ -114,7 +155,10 @@ fn effect_toggles_change_the_schedule_and_carry_the_state() {
     h.step();
     let names = common::system_names(h.app());
     for sys in systems_of(Effect::Viscosity) {
-        assert!(!names.iter().any(|n| n.contains(sys.as_str())), "{sys} removed");
+        assert!(
+            !names.iter().any(|n| n.contains(sys.as_str())),
+            "{sys} removed"
+        );
     }
     assert!(names.iter().any(|n| n.contains("riemann_momentum")));
     assert!(!h.scene().effects.contains(&Effect::Viscosity));

@@ -152,6 +152,9 @@ fn measure<const D: usize>(
 ) -> Record {
     let rss0 = resident_bytes();
     let mut app = headless_app(scene, threads);
+    // The particle entities mirrored every step, as for a reader of them (the window, a user's
+    // probe): the sync share is what that costs. A run without a reader writes nothing.
+    app.insert_resource(crate::sim::entities::ParticleMirror { every: 1 });
     crate::sim::app::ready(&mut app);
     let warmup = match length {
         Length::Steps => 5,

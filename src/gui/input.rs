@@ -9,10 +9,6 @@ use bevy::input::mouse::{AccumulatedMouseMotion, MouseWheel};
 use bevy::prelude::*;
 use bevy_egui::input::{egui_wants_any_keyboard_input, egui_wants_any_pointer_input};
 
-/// The particle last clicked (its stable id).
-#[derive(Resource, Default)]
-pub struct Inspected(pub Option<u32>);
-
 /// What the left button is doing.
 #[derive(Resource, Default)]
 enum LeftDrag {
@@ -33,8 +29,7 @@ pub struct InputPlugin;
 
 impl Plugin for InputPlugin {
     fn build(&self, app: &mut App) {
-        app.init_resource::<Inspected>()
-            .init_resource::<LeftDrag>()
+        app.init_resource::<LeftDrag>()
             .add_systems(
                 Update,
                 (
@@ -70,7 +65,6 @@ fn mouse(
     view: Res<SimView>,
     mut settings: ResMut<ViewSettings>,
     mut drag: ResMut<LeftDrag>,
-    mut inspected: ResMut<Inspected>,
     mut out: MessageWriter<SandboxCommand>,
 ) {
     let Ok(window) = windows.single() else { return };
@@ -183,7 +177,10 @@ fn mouse(
                 out.write(SandboxCommand::EndDrag);
             }
             LeftDrag::Space { moved: false, .. } => {
-                inspected.0 = world.and_then(|w| pick(frame, &projector, &settings, w));
+                // The host reads the particle from its entity and puts it in the next frames.
+                out.write(SandboxCommand::Inspect(
+                    world.and_then(|w| pick(frame, &projector, &settings, w)),
+                ));
             }
             _ => {}
         }

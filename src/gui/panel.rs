@@ -3,7 +3,6 @@
 //! plots of every probe with its reference data. The panel only sends `SandboxCommand`s and edits
 //! `ViewSettings`; the simulation host does the rest.
 
-use super::input::Inspected;
 use super::view::{ColourRange, ViewSettings, colour_map};
 use crate::sandbox::reload::{SceneWatch, list_scenes};
 use crate::sandbox::{Frame, Param, ParticleField, SandboxCommand, SimView};
@@ -58,7 +57,6 @@ fn panel(
     view: Res<SimView>,
     mut settings: ResMut<ViewSettings>,
     range: Res<ColourRange>,
-    inspected: Res<Inspected>,
     mut state: ResMut<PanelState>,
     mut watch: ResMut<SceneWatch>,
     diagnostics: Res<DiagnosticsStore>,
@@ -120,7 +118,7 @@ fn panel(
                 ui.collapsing("Diagnostics", |ui| {
                     diagnostics_section(ui, &frame, state.frame_ms)
                 });
-                inspect_section(ui, &frame, inspected.0);
+                inspect_section(ui, &frame);
             });
         });
     egui::Panel::bottom("plots")
@@ -584,32 +582,26 @@ fn diagnostics_section(ui: &mut egui::Ui, frame: &Frame, render_ms: f64) {
     });
 }
 
-fn inspect_section(ui: &mut egui::Ui, frame: &Frame, id: Option<u32>) {
-    let Some(id) = id else { return };
-    let Some(i) = frame.id.iter().position(|&x| x == id) else {
+/// The clicked particle, read by the host from its entity in the simulation world
+/// (`ParticleState`, mirrored every step while the sandbox runs).
+fn inspect_section(ui: &mut egui::Ui, frame: &Frame) {
+    let Some(particle) = &frame.inspected else {
         return;
     };
     ui.separator();
-    let entity = frame.entities.get(id as usize).copied();
-    let rho0 = frame.scene.fluid.density as f32;
-    let v = frame.vel[i];
-    ui.label(format!(
-        "particle {id}{} ({})",
-        entity.map(|e| format!(", entity {e}")).unwrap_or_default(),
-        if frame.owner[i].is_some() {
-            "boundary"
-        } else {
-            "fluid"
-        }
-    ));
-    let p = frame.pos[i];
+    let s = &particle.state;
     let n = frame.dimension;
-    ui.label(format!("x = {:?} m", &p[..n]));
-    ui.label(format!("v = {:?} m/s", &v[..n]));
+    ui.label(format!(
+        "particle {}, entity {} ({})",
+        particle.id,
+        particle.entity,
+        if particle.fluid { "fluid" } else { "boundary" }
+    ));
+    ui.label(format!("x = {:?} m", &s.position[..n]));
+    ui.label(format!("v = {:?} m/s", &s.velocity[..n]));
     ui.label(format!(
         "ρ = {:.3} kg/m³, p = {:.1} Pa",
-        rho0 * (1.0 + frame.density_deviation[i] / 100.0),
-        frame.pressure[i]
+        s.density, s.pressure
     ));
 }
 

@@ -50,6 +50,9 @@ pub enum SandboxCommand {
     Save(PathBuf),
     /// Restart the (edited) scene at this particle spacing [m] (the panel's resolution control).
     SetSpacing(f64),
+    /// Show this particle (by id) in the inspector, or none. The host reads it from the
+    /// particle's entity.
+    Inspect(Option<u32>),
     /// Replace the scene (scene picker, or the open file changed on disk).
     Load {
         scene: Box<SceneSpec>,

@@ -112,6 +112,17 @@ pub struct Frame {
     pub scene_path: Option<std::path::PathBuf>,
     /// The host's last message (saved, refused, guard trip).
     pub notice: Option<String>,
+    /// The particle the inspector shows, as its entity in the simulation world holds it.
+    pub inspected: Option<InspectedParticle>,
+}
+
+/// One particle read through the ECS: its entity and components.
+#[derive(Clone, Copy, Debug)]
+pub struct InspectedParticle {
+    pub id: u32,
+    pub entity: bevy::prelude::Entity,
+    pub fluid: bool,
+    pub state: crate::sim::entities::ParticleState,
 }
 
 impl Frame {

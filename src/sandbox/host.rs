@@ -13,7 +13,7 @@ use crate::core::riemann::Dissipation;
 use crate::core::vector::Vect;
 use crate::output::checkpoint;
 use crate::scene::{MotionSpec, ProbeSpec, SceneSpec, ShapeSpec, build, to_ron, validate};
-use crate::sim::entities::ParticleEntities;
+use crate::sim::entities::{ParticleEntities, ParticleMirror, ParticleState, Solid, SolidPose};
 use crate::sim::probes::{Probe, ProbeSeries};
 use crate::sim::{SimClock, SimStatus, SphState, StageTimers, headless_app};
 use bevy::prelude::*;
@@ -68,6 +68,8 @@ pub struct SimHost {
     pub notice: Option<String>,
     /// Rest between acoustic sub-steps (the window's); kept across rebuilds.
     pacer: Option<crate::sim::SubstepPacer>,
+    /// The particle id the inspector shows.
+    inspected: Option<u32>,
 }
 
 fn build_app(scene: &SceneSpec, threads: Option<usize>) -> App {
@@ -76,6 +78,8 @@ fn build_app(scene: &SceneSpec, threads: Option<usize>) -> App {
     // The solver's parallelism is rayon's; the systems run in their fixed order anyway
     // (bin → density → forces → integrate → diagnostics).
     crate::sim::app::run_schedules_on_this_thread(&mut app);
+    // The inspector reads particles through their entities: mirror them every step.
+    app.insert_resource(ParticleMirror { every: 1 });
     app
 }
 
@@ -111,6 +115,7 @@ impl SimHost {
             references: vec![],
             notice: None,
             pacer: None,
+            inspected: None,
         };
         host.after_build();
         host
@@ -184,7 +189,7 @@ impl SimHost {
     /// they were dragged to.
     pub fn edited_scene(&self) -> SceneSpec {
         let mut s = self.scene.clone();
-        let offsets = by_dim!(s.dimension, solid_offsets(self.app.world()));
+        let offsets = solid_offsets(self.app.world(), s.dimension);
         for (i, o) in s.obstacles.iter_mut().enumerate() {
             if o.motion == MotionSpec::Fixed {
                 let off = &offsets[self.scene.tank.is_some() as usize + i];
@@ -257,10 +262,7 @@ impl SimHost {
             SandboxCommand::Drag { obstacle, target } => self.drag(obstacle, target),
             SandboxCommand::EndDrag => {
                 if let Some((k, _)) = self.drag.take() {
-                    by_dim!(
-                        self.scene.dimension,
-                        set_solid_velocity(self.app.world_mut(), k, &[0.0; 3])
-                    );
+                    set_solid_velocity(self.app.world_mut(), k, &[0.0; 3]);
                 }
             }
             SandboxCommand::Save(path) => {
@@ -276,6 +278,7 @@ impl SimHost {
                 let scene = crate::sandbox::resolution::at_spacing(&self.edited_scene(), dx);
                 self.restart_if_valid(scene);
             }
+            SandboxCommand::Inspect(id) => self.inspected = id,
             SandboxCommand::Load { scene, path } => self.restart(*scene, path),
         }
     }
@@ -291,6 +294,8 @@ impl SimHost {
         self.app = app;
         self.scene = scene;
         self.path = path;
+        // A new scene's ids name other particles.
+        self.inspected = None;
         self.after_build();
     }
 
@@ -320,10 +325,10 @@ impl SimHost {
             return;
         }
         // The solids' velocities (a drag in progress) are not part of a checkpoint.
-        let velocities = by_dim!(scene.dimension, solid_velocities(self.app.world()));
+        let velocities = solid_velocities(self.app.world(), self.scene.dimension);
         start(&mut app, status);
         for (k, v) in velocities.iter().enumerate() {
-            by_dim!(scene.dimension, set_solid_velocity(app.world_mut(), k, v));
+            set_solid_velocity(app.world_mut(), k, v);
         }
         let drag = self.drag.take();
         self.app = app;
@@ -380,11 +385,23 @@ impl SimHost {
         self.drag = Some((self.solid_index(obstacle), target));
     }
 
+    /// Particle `id` as its entity holds it (None if there is no such particle).
+    pub fn inspect(&self, id: u32) -> Option<super::frame::InspectedParticle> {
+        let entity = *self.entities.get(id as usize)?;
+        let world = self.app.world();
+        Some(super::frame::InspectedParticle {
+            id,
+            entity,
+            fluid: world.get::<crate::sim::entities::Particle>(entity)?.fluid,
+            state: *world.get::<ParticleState>(entity)?,
+        })
+    }
+
     /// One advection step (with the drag velocity for it).
     pub fn step(&mut self) {
         if let Some((k, target)) = &self.drag {
             let d = self.scene.dimension;
-            let offset = by_dim!(d, solid_offsets(self.app.world()))[*k].clone();
+            let offset = solid_offsets(self.app.world(), d)[*k].clone();
             let clock = self.app.world().resource::<SimClock>();
             // The step about to be taken is about as long as the last one.
             let dt = clock.dt_advection.max(1e-6);
@@ -399,7 +416,7 @@ impl SimHost {
                 .map(|x| if dist > 0.0 { x / dist * speed } else { 0.0 })
                 .collect();
             let k = *k;
-            by_dim!(d, set_solid_velocity(self.app.world_mut(), k, &v));
+            set_solid_velocity(self.app.world_mut(), k, &v);
         }
         self.app.update();
         if let SimStatus::Failed(msg) = self.status() {
@@ -458,6 +475,7 @@ impl SimHost {
         f.scene = self.scene.clone();
         f.scene_path = self.path.clone();
         f.notice = self.notice.clone();
+        f.inspected = self.inspected.and_then(|id| self.inspect(id));
         for (i, o) in self.scene.obstacles.iter().enumerate() {
             let k = self.solid_index(i);
             if let Some(s) = f.solids.get_mut(k) {
@@ -514,26 +532,41 @@ fn restore<const D: usize>(ck: checkpoint::Checkpoint, world: &mut World) -> Res
     ck.restore::<D>(world)
 }
 
-fn solid_offsets<const D: usize>(world: &World) -> Vec<Vec<f64>> {
-    let st = world.resource::<SphState<D>>();
-    st.solid_offsets
+/// Each solid's pose by solid index, from its entity (the solids' authority).
+fn solid_poses(world: &World) -> Vec<SolidPose> {
+    let Some(mut q) = world.try_query::<(&Solid, &SolidPose)>() else {
+        return vec![];
+    };
+    let mut poses: Vec<(u16, SolidPose)> = q.iter(world).map(|(s, p)| (s.index, *p)).collect();
+    poses.sort_by_key(|p| p.0);
+    poses.into_iter().map(|p| p.1).collect()
+}
+
+/// How far each solid has moved, in the scene's `d` coordinates.
+fn solid_offsets(world: &World, d: usize) -> Vec<Vec<f64>> {
+    solid_poses(world)
         .iter()
-        .map(|o| o.0.iter().map(|&x| x as f64).collect())
+        .map(|p| p.offset[..d].iter().map(|&x| x as f64).collect())
         .collect()
 }
 
-fn solid_velocities<const D: usize>(world: &World) -> Vec<Vec<f64>> {
-    let st = world.resource::<SphState<D>>();
-    st.solids
+fn solid_velocities(world: &World, d: usize) -> Vec<Vec<f64>> {
+    solid_poses(world)
         .iter()
-        .map(|s| s.velocity.0.iter().map(|&x| x as f64).collect())
+        .map(|p| p.velocity[..d].iter().map(|&x| x as f64).collect())
         .collect()
 }
 
-fn set_solid_velocity<const D: usize>(world: &mut World, k: usize, v: &[f64]) {
-    let mut st = world.resource_mut::<SphState<D>>();
-    if let Some(s) = st.solids.get_mut(k) {
-        s.velocity = Vect::from_slice(&v[..D.min(v.len())]);
+/// Moves solid `k` at `v` from the next step on: written to its entity, which the core reads.
+fn set_solid_velocity(world: &mut World, k: usize, v: &[f64]) {
+    let mut q = world.query::<(&Solid, &mut SolidPose)>();
+    for (solid, mut pose) in q.iter_mut(world) {
+        if solid.index as usize == k {
+            pose.velocity = [0.0; 3];
+            for (p, &x) in pose.velocity.iter_mut().zip(v) {
+                *p = x as f32;
+            }
+        }
     }
 }
 
@@ -640,6 +673,7 @@ fn frame_of<const D: usize>(world: &mut World) -> Frame {
         scene: world.resource::<crate::sim::ActiveScene>().0.clone(),
         scene_path: None,
         notice: None,
+        inspected: None,
     };
     if st.scheme.eos.is_gas() {
         f.diagnostics.max_density_deviation = f64::NAN;

@@ -176,7 +176,9 @@ impl<const D: usize> Plugin for ObstacleMotionPlugin<D> {
         app.add_systems(
             FixedUpdate,
             (
-                prescribe_solid_velocities::<D>.in_set(SphSystems::Prepare),
+                prescribe_solid_velocities::<D>
+                    .in_set(SphSystems::Prepare)
+                    .after(super::entities::solid_velocities_into_core::<D>),
                 track_solid_offsets::<D>.in_set(SphSystems::Diagnostics),
             ),
         );
@@ -348,11 +350,12 @@ fn adaptive_smoothing_length<const D: usize>(
             ));
             break;
         }
-        super::stages::rebuild_lists(st);
+        super::stages::rebin(st);
         rebins += 1;
     }
     update_pressure(&mut st.particles, &st.scheme);
     super::stages::rebuild_neighbours(st);
+    work.neighbour_pairs += st.neighbours.pair_count() as u64;
     work.reinitialisation_pairs += st.neighbours.pair_count() as u64;
     timers.add(Stage::Density, t0);
 }

@@ -1,4 +1,6 @@
-//! Particles, solids and probes as entities, and the cheap copy of core state into them.
+//! Particles, solids and probes as entities: solid entities are the authority for their
+//! velocity (a system copies it into the core), and particle components mirror the core at the
+//! cadence a reader asks for ([`ParticleMirror`]).
 
 use super::probes::{Probe, ProbeSeries};
 use super::state::*;
@@ -14,7 +16,8 @@ pub struct Particle {
     pub fluid: bool,
 }
 
-/// A particle's state as of the last advection step (3 components whatever the dimension).
+/// A particle's state as of the last mirrored advection step (3 components whatever the
+/// dimension): written only while a [`ParticleMirror`] asks for it.
 #[derive(Component, Clone, Copy, Debug, Default)]
 pub struct ParticleState {
     pub position: [f32; 3],
@@ -38,11 +41,27 @@ pub struct Tank;
 #[derive(Component, Clone, Copy, Debug)]
 pub struct Obstacle;
 
-/// How far a solid has moved from its scene position, and its velocity.
+/// A solid's motion. `velocity` is the authority: write it to move the solid (the sandbox's drag
+/// does) and [`solid_velocities_into_core`] hands it to the core at the start of the next step.
+/// `offset`, how far the solid has moved from its scene position, is the core's result,
+/// written back after every step.
 #[derive(Component, Clone, Copy, Debug, Default)]
 pub struct SolidPose {
     pub offset: [f32; 3],
     pub velocity: [f32; 3],
+}
+
+/// Asks for the particle entities' [`ParticleState`] to be written every `every` advection
+/// steps. Without it nothing is written: a batch run that reads only the core arrays pays
+/// nothing for the entities. Insert it from the system (or front end) that reads them.
+#[derive(Resource, Clone, Copy, Debug)]
+pub struct ParticleMirror {
+    pub every: u32,
+}
+
+/// Whether this step's particle states are wanted.
+pub fn particle_mirror_due(mirror: Option<Res<ParticleMirror>>, clock: Res<SimClock>) -> bool {
+    mirror.is_some_and(|m| clock.advection_steps % u64::from(m.every.max(1)) == 0)
 }
 
 /// An obstacle's shape as the scene gives it (scene coordinates; `SolidPose` moves it).
@@ -68,14 +87,19 @@ fn pad<const D: usize>(v: crate::core::vector::Vect<D>) -> [f32; 3] {
 pub fn spawn_entities<const D: usize>(world: &mut World) {
     let (solids, particles, probes) = {
         let st = world.resource::<SphState<D>>();
-        let solids: Vec<(String, bool, [f32; 3])> = st
+        // A run restored from a checkpoint starts its solids where they had moved to.
+        let solids: Vec<(String, bool, SolidPose)> = st
             .solids
             .iter()
-            .map(|s| {
+            .zip(&st.solid_offsets)
+            .map(|(s, offset)| {
                 (
                     s.name.clone(),
                     matches!(s.geometry, SolidGeometry::Tank { .. }),
-                    pad(s.velocity),
+                    SolidPose {
+                        offset: pad(*offset),
+                        velocity: pad(s.velocity),
+                    },
                 )
             })
             .collect();
@@ -107,16 +131,13 @@ pub fn spawn_entities<const D: usize>(world: &mut World) {
     let solid_entities: Vec<Entity> = solids
         .into_iter()
         .enumerate()
-        .map(|(k, (name, tank, velocity))| {
+        .map(|(k, (name, tank, pose))| {
             let mut e = world.spawn((
                 Solid {
                     index: k as u16,
                     name,
                 },
-                SolidPose {
-                    offset: [0.0; 3],
-                    velocity,
-                },
+                pose,
             ));
             if tank {
                 e.insert(Tank);
@@ -169,11 +190,34 @@ pub fn spawn_entities<const D: usize>(world: &mut World) {
     }
 }
 
-/// Writeback: core arrays into `ParticleState` components and solid poses, in parallel.
-pub fn writeback<const D: usize>(
+/// Prepare: each solid entity's velocity into the core, where its boundary particles and the
+/// wall's Riemann state take it from.
+pub fn solid_velocities_into_core<const D: usize>(
+    mut st: ResMut<SphState<D>>,
+    solids: Query<(&Solid, &SolidPose)>,
+) {
+    for (solid, pose) in &solids {
+        if let Some(s) = st.solids.get_mut(solid.index as usize) {
+            s.velocity = crate::core::vector::Vect(std::array::from_fn(|i| pose.velocity[i]));
+        }
+    }
+}
+
+/// Writeback: how far each solid has moved, every step (a handful of entities).
+pub fn write_back_solids<const D: usize>(
+    st: Res<SphState<D>>,
+    mut solids: Query<(&Solid, &mut SolidPose)>,
+) {
+    for (solid, mut pose) in &mut solids {
+        pose.offset = pad(st.solid_offsets[solid.index as usize]);
+    }
+}
+
+/// Writeback: core arrays into `ParticleState` components, in parallel, on the steps a
+/// [`ParticleMirror`] asks for.
+pub fn write_back_particles<const D: usize>(
     st: Res<SphState<D>>,
     mut particles: Query<(&Particle, &mut ParticleState)>,
-    mut solids: Query<(&Solid, &mut SolidPose)>,
     mut timers: ResMut<StageTimers>,
 ) {
     let t0 = Instant::now();
@@ -187,10 +231,5 @@ pub fn writeback<const D: usize>(
             pressure: p.p[k],
         };
     });
-    for (solid, mut pose) in &mut solids {
-        let k = solid.index as usize;
-        pose.offset = pad(st.solid_offsets[k]);
-        pose.velocity = pad(st.scheme.solids[k].velocity);
-    }
     timers.add(Stage::Sync, t0);
 }

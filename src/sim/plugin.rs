@@ -2,20 +2,25 @@
 //! sub-step schedule run inside it, and one plugin per optional effect.
 //!
 //! Each `FixedUpdate` run is one advection step:
-//! 1. [`SphSystems::Prepare`] — solid motion into the core (only with `ObstacleMotion`).
+//! 1. [`SphSystems::Prepare`] — solid entities' velocities into the core (and onto their
+//!    boundary particles with `ObstacleMotion`).
 //! 2. [`SphSystems::Bin`] — counting sort into cells, neighbour lists, Δt_adv.
 //! 3. [`SphSystems::Density`] — density reinitialisation, kernel correction matrices.
 //! 4. [`SphSystems::Forces`] — forces held over the step (viscosity).
 //! 5. [`SphSystems::Integrate`] — acoustic sub-steps: runs [`AcousticSchedule`] until Δt_adv is used.
 //! 6. [`SphSystems::Diagnostics`] — clock, probes, guard.
-//! 7. [`SphSystems::Writeback`] — core arrays back into the particle entities.
+//! 7. [`SphSystems::Writeback`] — solid offsets into their entities; particle states into theirs
+//!    on the steps a `ParticleMirror` asks for.
 //!
 //! [`AcousticSchedule`] orders [`AcousticSystems`]: half kick of ρ and the equation of state,
 //! momentum rates (Riemann p*; energy), body forces, velocity kick and half drift, continuity
 //! rates (Riemann u*) with the new velocity, second half kick of ρ and half drift.
 
 use super::effects::EffectPlugins;
-use super::entities::{spawn_entities, writeback};
+use super::entities::{
+    particle_mirror_due, solid_velocities_into_core, spawn_entities, write_back_particles,
+    write_back_solids,
+};
 use super::probes::{ProbeClock, sample_probes};
 use super::stages::*;
 use super::state::*;
@@ -163,12 +168,16 @@ impl<const D: usize> Plugin for SphCorePlugin<D> {
             .add_systems(
                 FixedUpdate,
                 (
+                    solid_velocities_into_core::<D>.in_set(SphSystems::Prepare),
                     bin_and_list::<D>.in_set(SphSystems::Bin),
                     run_acoustic_substeps::<D>.in_set(SphSystems::Integrate),
                     (advance_clock::<D>, guard::<D>, sample_probes::<D>)
                         .chain()
                         .in_set(SphSystems::Diagnostics),
-                    writeback::<D>.in_set(SphSystems::Writeback),
+                    write_back_solids::<D>.in_set(SphSystems::Writeback),
+                    write_back_particles::<D>
+                        .run_if(particle_mirror_due)
+                        .in_set(SphSystems::Writeback),
                 ),
             )
             .add_systems(

@@ -87,6 +87,21 @@ pub(super) fn spheric(setup: &Setup) -> Result<CaseResult, String> {
                 reason: "after the wave passes over the box the real flow separates from its top and lets air in: the sensor reads about 0; a single-phase liquid that may go into tension reads −0.5 to −3.5 there (issue 13); 0.1 ρgH as for P1",
             });
         }
+        // Noise per sensor in the quasi-steady window, beside the experiment's own over the same
+        // window and filter: like with like (issue 13, "pressure you can read").
+        let window = 1.0 * t_scale..=1.5 * t_scale;
+        metrics.push(Metric::reported(
+            format!("{probe}: noise, RMS of p/(ρgH) about its ΔT = 0.2 mean, 1 ≤ t ≤ 1.5 s"),
+            high_frequency_rms(&sim, window.clone(), 0.2),
+            "",
+            "the probe's own scatter about its load, sampled at 500 Hz (the scene's probe_interval 0.002 s); compare with the experiment's figure in the next row",
+        ));
+        metrics.push(Metric::reported(
+            format!("{probe}: the experiment's noise, same window and filter"),
+            high_frequency_rms(&exp, window, 0.2),
+            "",
+            "Kleefsman et al.'s sensor through the same ΔT = 0.2 filter: the scatter a measured load has",
+        ));
         curves.push(Curve::simulated(&label, sim).in_panel(title));
         curves.push(Curve::reference("Kleefsman et al. (2005)", exp).in_panel(title));
     }
