@@ -13,7 +13,8 @@
 use bevy::prelude::*;
 use sluice::scene::load_scene;
 use sluice::sim::entities::{Particle, ParticleMirror, ParticleState, particle_mirror_due};
-use sluice::sim::{SimClock, SimStatus, SphSystems, headless_app, run_headless};
+use sluice::sim::{SimClock, SimStatus, SphSystems, run_headless};
+use sluice::session::headless_app;
 
 /// What the probe has measured: (t, front x, centre-of-mass height) per mirrored step.
 #[derive(Resource, Default, Debug)]

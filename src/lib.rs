@@ -16,5 +16,6 @@ pub mod output;
 pub mod reference;
 pub mod sandbox;
 pub mod scene;
+pub mod session;
 pub mod sim;
 pub mod validation;

@@ -17,7 +17,8 @@ mod custom_probe;
 use bevy::prelude::*;
 use custom_probe::{SurgeFront, add_surge_front_probe};
 use sluice::sim::entities::{Particle, ParticleEntities, ParticleState, Solid, SolidPose};
-use sluice::sim::{SimClock, SphState, headless_app};
+use sluice::sim::{SimClock, SphState};
+use sluice::session::headless_app;
 
 fn dam_break() -> sluice::scene::SceneSpec {
     common::scene("dam_break_2d.ron", &["particle_spacing=0.04"])

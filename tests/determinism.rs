@@ -3,7 +3,8 @@
 //! count cannot change a bit; the test hashes positions, velocities, densities and pressures.
 
 mod common;
-use sluice::sim::{SphState, headless_app, run_headless};
+use sluice::sim::{SphState, run_headless};
+use sluice::session::headless_app;
 
 fn state_hash(threads: usize) -> (u64, u64) {
     let scene = common::scene("dam_break_obstacle_2d.ron", &["particle_spacing=0.008"]);

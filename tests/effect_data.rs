@@ -11,7 +11,8 @@ mod common;
 use sluice::core::vector::{Mat, Vect};
 use sluice::output::checkpoint::{decode, encode, state_hash};
 use sluice::sim::app::ready;
-use sluice::sim::{SphState, headless_app};
+use sluice::sim::SphState;
+use sluice::session::headless_app;
 
 #[test]
 fn switching_viscosity_and_correction_off_clears_what_they_wrote() {

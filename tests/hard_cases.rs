@@ -24,7 +24,8 @@ use sluice::core::particles::Kind;
 use sluice::scene::SceneSpec;
 use sluice::scene::build::derive;
 use sluice::sim::probes::{Probe, ProbeSeries, energy};
-use sluice::sim::{SimStatus, SphState, headless_app, run_headless};
+use sluice::sim::{SimStatus, SphState, run_headless};
+use sluice::session::headless_app;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
 enum Check {

@@ -8,7 +8,8 @@ mod common;
 use bevy::prelude::*;
 use sluice::scene::Effect;
 use sluice::sim::effects::systems_of;
-use sluice::sim::{WorkCounters, headless_app};
+use sluice::sim::WorkCounters;
+use sluice::session::headless_app;
 
 fn app_for(effects: &str) -> App {
     app_of(

@@ -107,7 +107,7 @@ fn a_particle_alone_stops_the_run_with_a_message() {
     scene.fluid_blocks.truncate(1);
     scene.fluid_blocks[0].min = vec![0.49];
     scene.fluid_blocks[0].max = vec![0.5];
-    let mut app = sluice::sim::headless_app(scene, None);
+    let mut app = sluice::session::headless_app(scene, None);
     match sluice::sim::run_headless(&mut app, Some(0.01), |_| {}) {
         sluice::sim::SimStatus::Failed(m) => {
             println!("{m}");

@@ -6,7 +6,8 @@
 
 use crate::reference::martin_moyce::{relative_errors, surge_front_table};
 use crate::scene::{SceneSpec, load_scene};
-use crate::sim::{SimClock, SphState, StageTimers, headless_app};
+use crate::sim::{SimClock, StageTimers};
+use crate::session::headless_app;
 use clap::Args;
 use serde::Serialize;
 use std::collections::BTreeMap;
@@ -143,7 +144,7 @@ fn cases() -> Vec<(&'static str, &'static str, Vec<String>, Length)> {
     ]
 }
 
-fn measure<const D: usize>(
+fn measure(
     name: &str,
     scene: SceneSpec,
     steps: u64,
@@ -204,16 +205,16 @@ fn measure<const D: usize>(
     };
     let rss1 = resident_bytes();
     let world = app.world();
-    let particles = world.resource::<SphState<D>>().particles.len();
+    let sim = crate::session::sim(world);
+    let particles = sim.particles(world);
     let c1 = world.resource::<SimClock>();
     let t1 = world.resource::<StageTimers>();
-    let mut diff = StageTimers::default();
-    for k in 0..diff.seconds.len() {
-        diff.seconds[k] = t1.seconds[k] - t0.seconds[k];
-    }
+    let diff = StageTimers {
+        seconds: t1.seconds.since(&t0.seconds, 1.0),
+    };
     Record {
         case: name.into(),
-        dim: D,
+        dim: sim.dimension(),
         particles,
         steps: c1.acoustic_steps - c0.acoustic_steps,
         advection_steps: c1.advection_steps - c0.advection_steps,
@@ -242,8 +243,9 @@ fn measure<const D: usize>(
 /// particles × sub-steps per simulated second (∝ 1/dx at a fixed acoustic CFL) at the
 /// measured per-particle throughput.
 fn extrapolate(name: &str, scene: &SceneSpec, coarse: &Record, coarse_dx: f64) -> Record {
-    let (parts, _) = crate::scene::build::build_particles::<3>(scene);
-    let particles = parts.len();
+    let particles = crate::session::for_dimension(scene.dimension)
+        .expect("a loaded scene")
+        .count_particles(scene);
     let dx = scene.particle_spacing;
     let substeps_per_sim_s = coarse.steps as f64 / coarse.simulated_s * coarse_dx / dx;
     let wall_s_per_sim_s = particles as f64 * substeps_per_sim_s / coarse.particle_steps_per_s;
@@ -337,7 +339,7 @@ pub fn bench(args: &BenchArgs) -> i32 {
                 projected.case = format!("{name}_projected");
                 print_row(&projected);
                 records.push(projected);
-                measure::<3>(name, scene, args.steps, length, args.threads)
+                measure(name, scene, args.steps, length, args.threads)
             } else {
                 eprintln!(
                     "{name}: {:.1} GB projected does not fit in 3/4 of the available memory: extrapolated from {}",
@@ -347,10 +349,7 @@ pub fn bench(args: &BenchArgs) -> i32 {
                 projected
             }
         } else {
-            match scene.dimension {
-                2 => measure::<2>(name, scene, args.steps, length, args.threads),
-                _ => measure::<3>(name, scene, args.steps, length, args.threads),
-            }
+            measure(name, scene, args.steps, length, args.threads)
         };
         print_row(&r);
         records.push(r);

@@ -1,10 +1,10 @@
 //! `sluice run SCENE`: a headless run with a progress bar, frames, probes and a summary.
 
-use crate::output::ExportPlugin;
 use crate::output::checkpoint;
-use crate::output::export::{ExportLog, write_final_outputs};
+use crate::output::export::ExportLog;
 use crate::scene::{FrameFormat, SceneSpec, load_scene};
-use crate::sim::{SimClock, SimStatus, headless_app, run_headless};
+use crate::sim::{SimClock, SimStatus, run_headless};
+use crate::session::headless_app;
 use bevy::prelude::*;
 use clap::Args;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
@@ -79,11 +79,7 @@ pub fn run(args: &RunArgs) -> i32 {
     }
     if let Some(dir) = &args.resume {
         return match checkpoint::read(dir) {
-            Ok(ck) => match ck.scene.dimension {
-                1 => run_dim::<1>(ck.scene.clone(), dir, args, Some(ck)),
-                2 => run_dim::<2>(ck.scene.clone(), dir, args, Some(ck)),
-                _ => run_dim::<3>(ck.scene.clone(), dir, args, Some(ck)),
-            },
+            Ok(ck) => run_scene(ck.scene.clone(), dir, args, Some(ck)),
             Err(e) => {
                 eprintln!("error: {e}");
                 2
@@ -134,11 +130,7 @@ pub fn run(args: &RunArgs) -> i32 {
         eprintln!("error: {msg}");
         return 2;
     }
-    match scene.dimension {
-        1 => run_dim::<1>(scene, &out, args, None),
-        2 => run_dim::<2>(scene, &out, args, None),
-        _ => run_dim::<3>(scene, &out, args, None),
-    }
+    run_scene(scene, &out, args, None)
 }
 
 /// Opens the window on `scene`, or says in one line why it cannot and how to run headless.
@@ -208,7 +200,7 @@ fn progress_bar(quiet: bool) -> Option<ProgressBar> {
     Some(bar)
 }
 
-fn run_dim<const D: usize>(
+fn run_scene(
     scene: SceneSpec,
     out: &Path,
     args: &RunArgs,
@@ -224,13 +216,11 @@ fn run_dim<const D: usize>(
     let name = scene.name.clone();
     let format = scene.output.format;
     let mut app = headless_app(scene, args.threads);
-    app.add_plugins(ExportPlugin::<D> {
-        dir: out.to_owned(),
-        format,
-    });
+    let sim = crate::session::sim(app.world());
+    sim.add_export(&mut app, out, format);
     crate::sim::app::ready(&mut app);
     if let Some(ck) = resume {
-        if let Err(e) = ck.restore::<D>(app.world_mut()) {
+        if let Err(e) = sim.restore(ck, app.world_mut()) {
             eprintln!("error: cannot resume: {e}");
             return 2;
         }
@@ -241,11 +231,7 @@ fn run_dim<const D: usize>(
         }
         end = clock.end_time;
     }
-    let n = app
-        .world()
-        .resource::<crate::sim::SphState<D>>()
-        .particles
-        .len();
+    let n = sim.particles(app.world());
     if !args.quiet {
         eprintln!(
             "sluice: {name}: {n} particles, to t = {end} s, writing {}",
@@ -266,7 +252,7 @@ fn run_dim<const D: usize>(
         if let (Some(next), Some(every)) = (next_checkpoint.as_mut(), args.checkpoint_every)
             && t >= *next
         {
-            if let Err(e) = checkpoint::write::<D>(app.world_mut(), out) {
+            if let Err(e) = sim.write_checkpoint(app.world_mut(), out) {
                 checkpoint_error.get_or_insert(format!(
                     "cannot write a checkpoint into {}: {e}",
                     out.display()
@@ -300,7 +286,7 @@ fn run_dim<const D: usize>(
     }
     let wall = start.elapsed().as_secs_f64();
     let export_error = app.world().resource::<ExportLog>().error.clone();
-    let summary = match write_final_outputs::<D>(app.world_mut(), out, wall) {
+    let summary = match sim.write_final_outputs(app.world_mut(), out, wall) {
         Ok(s) => s,
         Err(e) => {
             eprintln!("error: cannot write results into {}: {e}", out.display());

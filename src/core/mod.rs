@@ -6,6 +6,7 @@ pub mod eos;
 pub mod grid;
 pub mod integrate;
 pub mod kernel;
+pub mod lattice;
 pub mod particles;
 pub mod periodic;
 pub mod rates;

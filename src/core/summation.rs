@@ -16,13 +16,10 @@ use rayon::prelude::*;
 pub fn lattice_sigma<const D: usize>(kernel: &Kernel, dx: f32) -> f32 {
     let n = (kernel.support() / dx).ceil() as i32 + 1;
     let mut sum = 0.0f64;
-    let total = (2 * n + 1).pow(D as u32);
-    for code in 0..total {
-        let mut c = code;
+    for idx in super::lattice::lattice_indices([(2 * n + 1) as usize; D]) {
         let mut r2 = 0.0f32;
-        for _ in 0..D {
-            let k = (c % (2 * n + 1)) - n;
-            c /= 2 * n + 1;
+        for i in idx {
+            let k = i as i32 - n;
             r2 += (k as f32 * dx).powi(2);
         }
         sum += kernel.value(r2.sqrt()) as f64;

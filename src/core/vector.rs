@@ -14,6 +14,14 @@ use std::ops::{Add, AddAssign, Div, Index, IndexMut, Mul, MulAssign, Neg, Sub, S
 pub struct Vect<const D: usize>(pub [f32; D]);
 
 impl<const D: usize> Vect<D> {
+    /// The components padded with zeros to three (the dimension-free form of front ends).
+    #[inline]
+    pub fn padded(self) -> [f32; 3] {
+        let mut out = [0.0; 3];
+        out[..D].copy_from_slice(&self.0);
+        out
+    }
+
     pub const ZERO: Self = Self([0.0; D]);
 
     #[inline]

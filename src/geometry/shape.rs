@@ -70,13 +70,10 @@ impl<const D: usize> SolidShape<D> {
             step[k] = (hi[k] - lo[k]) / counts[k] as f32;
         }
         let mut out = Vec::new();
-        let total: usize = counts.iter().product();
-        for code in 0..total {
-            let mut c = code;
+        for idx in crate::core::lattice::lattice_indices(counts) {
             let mut p = lo;
             for k in 0..D {
-                p[k] += ((c % counts[k]) as f32 + 0.5) * step[k];
-                c /= counts[k];
+                p[k] += (idx[k] as f32 + 0.5) * step[k];
             }
             let d = self.signed_distance(p);
             if d < 0.0 && d >= -thickness {
@@ -84,25 +81,6 @@ impl<const D: usize> SolidShape<D> {
             }
         }
         out
-    }
-}
-
-/// Calls `f` on every point `start + k·dx` for k in the box `counts`.
-pub fn for_each_lattice_point<const D: usize>(
-    start: Vect<D>,
-    counts: [usize; D],
-    dx: f32,
-    mut f: impl FnMut(Vect<D>),
-) {
-    let total: usize = counts.iter().product();
-    for code in 0..total {
-        let mut c = code;
-        let mut p = start;
-        for k in 0..D {
-            p[k] += (c % counts[k]) as f32 * dx;
-            c /= counts[k];
-        }
-        f(p);
     }
 }
 

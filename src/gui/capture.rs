@@ -113,7 +113,7 @@ fn count_frames(
     );
     if let Some(f) = &view.frame {
         let d = &f.diagnostics;
-        let step_ms: f64 = d.stage_ms.iter().sum();
+        let step_ms: f64 = d.stage_ms.total();
         println!(
             "simulation: {} particles, t = {:.4} s, {} advection steps, {:.1} ms per step on the simulation thread, {:.3}x real time",
             d.particles, f.time, f.advection_steps, step_ms, d.achieved_speed

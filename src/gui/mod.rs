@@ -4,6 +4,7 @@
 
 pub mod capture;
 pub mod input;
+pub mod layout;
 pub mod panel;
 pub mod view;
 

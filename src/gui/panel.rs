@@ -2,7 +2,10 @@
 //! obstacles (add, delete, save), diagnostics, the inspected particle, the colour bar, and live
 //! plots of every probe with its reference data. The panel only sends `SandboxCommand`s and edits
 //! `ViewSettings`; the simulation host does the rest.
+//! Over 450 lines: one function per panel section, in the order the panel shows them; each is
+//! short, and the plots and the inspector already read frames built elsewhere.
 
+use super::layout::{PANEL_WIDTH, PLOTS_HEIGHT};
 use super::view::{ColourRange, ViewSettings, colour_map};
 use crate::sandbox::reload::{SceneWatch, list_scenes};
 use crate::sandbox::{Frame, Param, ParticleField, SandboxCommand, SimView};
@@ -39,8 +42,6 @@ impl Default for PanelState {
     }
 }
 
-/// Height of the plot strip at the bottom [logical px].
-pub const PLOTS_HEIGHT: f32 = 210.0;
 
 pub struct PanelPlugin;
 
@@ -98,7 +99,7 @@ fn panel(
     let frame_style =
         egui::Frame::side_top_panel(&ctx.global_style()).fill(egui::Color32::TRANSPARENT);
     egui::Panel::left("controls")
-        .exact_size(super::view::PANEL_WIDTH)
+        .exact_size(PANEL_WIDTH)
         .frame(frame_style)
         .show(&mut root, |ui| {
             egui::ScrollArea::vertical().show(ui, |ui| {
@@ -553,21 +554,8 @@ fn diagnostics_section(ui: &mut egui::Ui, frame: &Frame, render_ms: f64) {
             "particle-steps/s",
             format!("{:.2} M", d.particle_steps_per_s / 1e6),
         );
-        for (k, name) in [
-            "sync",
-            "binning",
-            "density",
-            "forces",
-            "integration",
-            "diagnostics",
-        ]
-        .iter()
-        .enumerate()
-        {
-            row(
-                &format!("{name} [ms/step]"),
-                format!("{:.2}", d.stage_ms[k]),
-            );
+        for (stage, ms) in d.stage_ms.iter() {
+            row(&format!("{} [ms/step]", stage.name()), format!("{ms:.2}"));
         }
         row("rendering [ms/frame]", format!("{render_ms:.1}"));
         row(

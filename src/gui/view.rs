@@ -4,8 +4,10 @@
 //! with a software rasteriser, a 100k-vertex mesh cost 1.6 ms per thousand particles a frame.
 //! Walls and obstacles are outlines. 3D scenes are projected through an orbit view (with an optional
 //! clipping plane), so the window needs only the 2D renderer.
+//! Over 450 lines: the bevy side of drawing (camera, the splat image's upload, outlines, view
+//! settings) shares one set of view resources; the rasteriser itself lives in `src/draw/`.
 
-use super::panel::PLOTS_HEIGHT;
+use super::layout::{PANEL_WIDTH, PLOTS_HEIGHT};
 pub use crate::draw::{Projector, colour_map, pad};
 use crate::draw::{Dot, FLUID, OBSTACLE, WALL, rgba8, splat};
 use crate::sandbox::{Frame, ParticleField, SimView};
@@ -136,8 +138,6 @@ fn setup(mut commands: Commands, mut images: ResMut<Assets<Image>>) {
     commands.insert_resource(ParticleImage { handle, sprite });
 }
 
-/// Width [logical px] the panels take on the left (the view is centred in the rest).
-pub const PANEL_WIDTH: f32 = 330.0;
 
 /// Fits the camera to the tank when a new scene arrives.
 fn fit_camera(

@@ -9,7 +9,7 @@ use super::export::ExportLog;
 use super::files::write_atomic;
 use crate::core::particles::Kind;
 use crate::core::vector::{Mat, Vect};
-use crate::sim::plugin::ActiveScene;
+use crate::sim::sets::ActiveScene;
 use crate::sim::probes::{Probe, ProbeClock, ProbeSeries};
 use crate::sim::state::{SimClock, SphState};
 use bevy::prelude::*;
@@ -227,47 +227,9 @@ impl Checkpoint {
             log.frames = h.frames;
             log.next_frame = h.next_frame;
         }
-        world.insert_resource(RestoredProbes(h.probes));
+        world.insert_resource(crate::sim::probes::RestoredProbes(h.probes));
         Ok(())
     }
 }
 
-/// Probe series waiting to be put back into the probe entities once they are spawned.
-#[derive(Resource)]
-pub struct RestoredProbes(Vec<(String, Vec<f64>, Vec<Vec<f64>>)>);
-
-/// PostStartup (runs before the probes' first sample): refills the probe series of a resumed run.
-pub fn refill_probes(
-    mut commands: Commands,
-    restored: Option<Res<RestoredProbes>>,
-    mut probes: Query<(&Probe, &mut ProbeSeries)>,
-) {
-    let Some(restored) = restored else { return };
-    for (probe, mut series) in &mut probes {
-        if let Some((_, times, rows)) = restored.0.iter().find(|r| r.0 == probe.spec.name()) {
-            series.times = times.clone();
-            series.rows = rows.clone();
-        }
-    }
-    commands.remove_resource::<RestoredProbes>();
-}
-
-/// A hash of the particle state (ids, positions, velocities, densities, pressures), for checking
-/// that two runs agree bit for bit.
-pub fn state_hash<const D: usize>(st: &SphState<D>) -> u64 {
-    use std::hash::{Hash, Hasher};
-    let p = &st.particles;
-    let mut h = std::collections::hash_map::DefaultHasher::new();
-    for i in 0..p.len() {
-        p.id[i].hash(&mut h);
-        for v in p.pos[i]
-            .0
-            .iter()
-            .chain(p.vel[i].0.iter())
-            .chain([p.rho[i], p.p[i]].iter())
-        {
-            v.to_bits().hash(&mut h);
-        }
-    }
-    h.finish()
-}
+pub use crate::sim::state::state_hash;

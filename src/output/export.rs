@@ -4,7 +4,7 @@
 use super::files::write_atomic;
 use super::frames;
 use crate::scene::FrameFormat;
-use crate::sim::plugin::{ActiveScene, SphSystems};
+use crate::sim::sets::{ActiveScene, SphSystems};
 use crate::sim::probes::{Probe, ProbeSeries};
 use crate::sim::state::*;
 use bevy::prelude::*;
@@ -181,7 +181,7 @@ pub fn summary<const D: usize>(world: &World, wall_time_s: f64) -> Summary {
             .get_resource::<ExportLog>()
             .map(|l| l.frames.len())
             .unwrap_or(0),
-        state_hash: format!("{:016x}", super::checkpoint::state_hash(st)),
+        state_hash: format!("{:016x}", crate::sim::state::state_hash(st)),
     }
 }
 

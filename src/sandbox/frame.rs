@@ -1,8 +1,11 @@
 //! A dimension-free picture of the simulation that the host hands to a front end: particle
 //! positions and fields, solids, probe series and diagnostics.
 
-use crate::scene::{Effect, ShapeSpec};
-use crate::sim::SimStatus;
+use crate::core::particles::Kind;
+use crate::scene::{Effect, ProbeSpec, ShapeSpec};
+use crate::sim::probes::{Probe, ProbeSeries};
+use crate::sim::{SimClock, SimStatus, SphState};
+use bevy::prelude::World;
 use std::sync::Arc;
 
 /// Per-particle values a front end can colour by.
@@ -72,7 +75,7 @@ pub struct Diagnostics {
     pub particle_steps_per_s: f64,
     /// Wall milliseconds per advection step, per stage (sync, bin, density, forces, integrate,
     /// diagnostics).
-    pub stage_ms: [f64; 6],
+    pub stage_ms: crate::sim::state::PerStage,
     pub max_density_deviation: f64,
     pub total_energy: f64,
     /// Simulated seconds per wall second, measured.
@@ -202,4 +205,101 @@ mod tests {
         let waiting = plot_caption(&probe(vec![[0.0, 0.0], [0.2, 0.0]], true));
         assert!(waiting.note.unwrap().contains("not reached"));
     }
+}
+
+
+/// The frame of the app's current state (the host adds its own fields: rates, entities, notice).
+pub fn frame_of<const D: usize>(world: &mut World) -> Frame {
+    let mut q = world.query::<(&Probe, &ProbeSeries)>();
+    let probes: Vec<ProbeView> = q
+        .iter(world)
+        .map(|(p, s)| {
+            let (unit, col) = match &p.spec {
+                ProbeSpec::Pressure { .. } => ("Pa", 0),
+                ProbeSpec::WaterHeight { .. } | ProbeSpec::SurgeFront { .. } => ("m", 0),
+                ProbeSpec::Energy { .. } => ("J", 3),
+            };
+            ProbeView {
+                name: p.spec.name().to_owned(),
+                unit,
+                points: s
+                    .times
+                    .iter()
+                    .zip(&s.rows)
+                    .map(|(t, r)| [*t, r.get(col).copied().unwrap_or(f64::NAN)])
+                    .collect(),
+                reference: None,
+                reference_label: String::new(),
+            }
+        })
+        .collect();
+    let st = world.resource::<SphState<D>>();
+    let clock = world.resource::<SimClock>();
+    let p = &st.particles;
+    let rho0 = st.scheme.eos.rho0;
+    let n = p.len();
+    let mut f = Frame {
+        dimension: D,
+        scene_name: world.resource::<crate::sim::ActiveScene>().0.name.clone(),
+        time: clock.time,
+        end_time: clock.end_time,
+        advection_steps: clock.advection_steps,
+        status: world.resource::<SimStatus>().clone(),
+        dx: st.dx,
+        pos: p.pos.iter().map(|&x| x.padded()).collect(),
+        vel: p.vel.iter().map(|&v| v.padded()).collect(),
+        speed: p.vel.iter().map(|v| v.norm()).collect(),
+        pressure: p.p.clone(),
+        density_deviation: p.rho.iter().map(|r| 100.0 * (r - rho0) / rho0).collect(),
+        owner: p
+            .kind
+            .iter()
+            .map(|k| match k {
+                Kind::Fluid => None,
+                Kind::Boundary(o) => Some(*o),
+            })
+            .collect(),
+        id: p.id.clone(),
+        entities: Arc::default(),
+        solids: st
+            .solids
+            .iter()
+            .zip(&st.solid_offsets)
+            .map(|(s, o)| {
+                let off = o.padded();
+                SolidView {
+                    name: s.name.clone(),
+                    tank: false,
+                    shape: ShapeSpec::Box {
+                        min: vec![],
+                        max: vec![],
+                    },
+                    offset: [off[0] as f64, off[1] as f64, off[2] as f64],
+                    obstacle: None,
+                    draggable: false,
+                }
+            })
+            .collect(),
+        probes,
+        diagnostics: Diagnostics {
+            particles: n,
+            fluid_particles: p.fluid_count(),
+            max_density_deviation: (0..n)
+                .filter(|&i| p.kind[i].is_fluid())
+                .map(|i| ((p.rho[i] - rho0) / rho0).abs() as f64)
+                .fold(0.0, f64::max),
+            total_energy: crate::sim::probes::energy(p, &st.scheme).iter().sum(),
+            ..Default::default()
+        },
+        effects: vec![],
+        speed_target: 1.0,
+        scene: world.resource::<crate::sim::ActiveScene>().0.clone(),
+        scene_path: None,
+        notice: None,
+        inspected: None,
+    };
+    if st.scheme.eos.is_gas() {
+        f.diagnostics.max_density_deviation = f64::NAN;
+    }
+    f
 }

@@ -5,14 +5,19 @@
 //! the panel's logic is testable here without a display.
 
 pub mod commands;
+mod drag;
 pub mod frame;
 pub mod host;
 pub mod link;
+mod pace;
+mod publish;
 pub mod reference;
 pub mod reload;
 pub mod resolution;
+mod solids;
 
 pub use commands::{Param, SandboxCommand};
 pub use frame::{Frame, ParticleField, ProbeView, SolidView};
+pub use solids::translated;
 pub use host::SimHost;
 pub use link::{SandboxPlugin, SimLink, SimView};

@@ -4,8 +4,8 @@
 //! The headless run never comes here: it always uses the scene's spacing.
 
 use crate::scene::SceneSpec;
-use crate::scene::build::build_particles;
-use crate::sim::{SimClock, SimStatus, headless_app};
+use crate::sim::{SimClock, SimStatus};
+use crate::session::headless_app;
 use std::time::{Duration, Instant};
 
 /// Wall seconds one simulated second may cost in the window (issue 15: a 1 s dam break is
@@ -92,12 +92,9 @@ pub fn at_spacing(scene: &SceneSpec, dx: f64) -> SceneSpec {
 
 /// Particles the scene builds.
 pub fn particle_count(scene: &SceneSpec) -> usize {
-    match scene.dimension {
-        1 => build_particles::<1>(scene).0.len(),
-        2 => build_particles::<2>(scene).0.len(),
-        3 => build_particles::<3>(scene).0.len(),
-        d => panic!("scene validation admits dimensions 1–3, got {d}"),
-    }
+    crate::session::for_dimension(scene.dimension)
+        .unwrap_or_else(|e| panic!("{e}"))
+        .count_particles(scene)
 }
 
 /// Headless wall seconds per simulated second of `scene`, from its first steps: one warm-up

@@ -2,6 +2,7 @@
 //! then validation. Nothing is written anywhere until a scene has passed all three.
 
 use super::spec::SceneSpec;
+pub use super::field_error::FieldError;
 use super::validate::validate;
 use serde_json::Value;
 use std::path::{Path, PathBuf};
@@ -29,22 +30,6 @@ pub enum SceneError {
     },
     #[error("--set {assignment}: {reason}")]
     Override { assignment: String, reason: String },
-}
-
-/// A field-level problem, before the file name is attached.
-#[derive(Debug, Clone, PartialEq)]
-pub struct FieldError {
-    pub field: String,
-    pub reason: String,
-}
-
-impl FieldError {
-    pub fn new(field: impl Into<String>, reason: impl Into<String>) -> Self {
-        Self {
-            field: field.into(),
-            reason: reason.into(),
-        }
-    }
 }
 
 /// Loads, overrides and validates the scene at `path`.

@@ -1,6 +1,7 @@
 //! Scenes: the RON file format, its loading and validation, and building particles from it.
 
 pub mod build;
+pub mod field_error;
 pub mod load;
 pub mod spec;
 pub mod validate;

@@ -1,12 +1,9 @@
-//! Building and driving a headless app: `MinimalPlugins` + the same `SphPlugin` the window uses.
+//! Driving a headless app (built by `session::headless_app`): readiness, the run loop, the
+//! shared thread budget.
 
-use super::plugin::SphPlugin;
 use super::state::{SimClock, SimStatus};
-use crate::scene::SceneSpec;
 use bevy::app::PluginsState;
-use bevy::app::{TaskPoolOptions, TaskPoolPlugin};
 use bevy::prelude::*;
-use bevy::time::TimeUpdateStrategy;
 
 /// The thread budget shared by rayon (the core's loops) and bevy's task pools: as asked, else
 /// what a Slurm task was allocated (`SLURM_CPUS_PER_TASK`), else every core this process may use.
@@ -29,19 +26,6 @@ pub fn thread_budget(threads: Option<usize>) -> usize {
         .num_threads(n)
         .build_global();
     n
-}
-
-/// A windowless app running `scene`: every `update` runs exactly one fixed step, i.e. one
-/// advection step, as fast as the machine allows.
-pub fn headless_app(scene: SceneSpec, threads: Option<usize>) -> App {
-    let n = thread_budget(threads);
-    let mut app = App::new();
-    app.add_plugins(MinimalPlugins.set(TaskPoolPlugin {
-        task_pool_options: TaskPoolOptions::with_num_threads(n),
-    }))
-    .insert_resource(TimeUpdateStrategy::FixedTimesteps(1))
-    .add_plugins(SphPlugin { scene });
-    app
 }
 
 /// Runs every schedule of `app` on the calling thread, in its fixed order. For an app driven

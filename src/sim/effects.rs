@@ -1,7 +1,7 @@
 //! One plugin per optional effect. A scene that does not name an effect never gets its systems,
 //! so it pays nothing for it (see `tests/schedule_effects.rs`).
 
-use super::plugin::{AcousticSchedule, AcousticSystems, DensitySystems, SphSystems};
+use super::sets::{AcousticSchedule, AcousticSystems, DensitySystems, SphSystems};
 use super::state::*;
 use crate::core::correction::update_correction;
 use crate::core::integrate::max_speed;
@@ -374,7 +374,7 @@ fn floor_liquid_pressure<const D: usize>(mut st: ResMut<SphState<D>>) {
 fn energy_equation<const D: usize>(
     mut st: ResMut<SphState<D>>,
     mut work: ResMut<WorkCounters>,
-    dt: Res<super::plugin::SubstepDt>,
+    dt: Res<super::sets::SubstepDt>,
 ) {
     let st = &mut *st;
     work.energy_pairs += energy_rates(&mut st.particles, &st.neighbours, &st.scheme, dt.0);

@@ -5,7 +5,7 @@
 use super::probes::{Probe, ProbeSeries};
 use super::state::*;
 use crate::core::particles::Kind;
-use crate::scene::build::SolidGeometry;
+use crate::geometry::solid::SolidGeometry;
 use bevy::prelude::*;
 use std::time::Instant;
 
@@ -76,11 +76,6 @@ pub struct Motion(pub crate::scene::MotionSpec);
 #[derive(Resource, Clone, Debug, Default)]
 pub struct ParticleEntities(pub Vec<Entity>);
 
-fn pad<const D: usize>(v: crate::core::vector::Vect<D>) -> [f32; 3] {
-    let mut out = [0.0; 3];
-    out[..D].copy_from_slice(&v.0);
-    out
-}
 
 /// Startup: one entity per solid, per particle (boundary particles as children of their solid)
 /// and per probe.
@@ -97,8 +92,8 @@ pub fn spawn_entities<const D: usize>(world: &mut World) {
                     s.name.clone(),
                     matches!(s.geometry, SolidGeometry::Tank { .. }),
                     SolidPose {
-                        offset: pad(*offset),
-                        velocity: pad(s.velocity),
+                        offset: offset.padded(),
+                        velocity: s.velocity.padded(),
                     },
                 )
             })
@@ -110,8 +105,8 @@ pub fn spawn_entities<const D: usize>(world: &mut World) {
                     p.id[i],
                     p.kind[i],
                     ParticleState {
-                        position: pad(p.pos[i]),
-                        velocity: pad(p.vel[i]),
+                        position: p.pos[i].padded(),
+                        velocity: p.vel[i].padded(),
                         density: p.rho[i],
                         pressure: p.p[i],
                     },
@@ -119,7 +114,7 @@ pub fn spawn_entities<const D: usize>(world: &mut World) {
             })
             .collect();
         by_id.sort_by_key(|x| x.0);
-        let scene = &world.resource::<super::plugin::ActiveScene>().0;
+        let scene = &world.resource::<super::sets::ActiveScene>().0;
         (
             solids,
             by_id,
@@ -209,7 +204,7 @@ pub fn write_back_solids<const D: usize>(
     mut solids: Query<(&Solid, &mut SolidPose)>,
 ) {
     for (solid, mut pose) in &mut solids {
-        pose.offset = pad(st.solid_offsets[solid.index as usize]);
+        pose.offset = st.solid_offsets[solid.index as usize].padded();
     }
 }
 
@@ -225,8 +220,8 @@ pub fn write_back_particles<const D: usize>(
     particles.par_iter_mut().for_each(|(particle, mut state)| {
         let k = st.slot_of_id[particle.id as usize] as usize;
         *state = ParticleState {
-            position: pad(p.pos[k]),
-            velocity: pad(p.vel[k]),
+            position: p.pos[k].padded(),
+            velocity: p.vel[k].padded(),
             density: p.rho[k],
             pressure: p.p[k],
         };

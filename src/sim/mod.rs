@@ -7,10 +7,11 @@ pub mod entities;
 pub mod pacing;
 pub mod plugin;
 pub mod probes;
+pub mod sets;
 pub mod stages;
 pub mod state;
 
-pub use app::{headless_app, run_headless};
+pub use app::run_headless;
 pub use pacing::SubstepPacer;
-pub use plugin::{AcousticSchedule, AcousticSystems, ActiveScene, SphPlugin, SphSystems};
+pub use sets::{AcousticSchedule, AcousticSystems, ActiveScene, SphSystems};
 pub use state::{SimClock, SimStatus, SphState, StageTimers, WorkCounters};

@@ -23,89 +23,14 @@ use super::entities::{
 };
 use super::probes::{ProbeClock, sample_probes};
 use super::stages::*;
+use super::sets::*;
 use super::state::*;
 use crate::scene::SceneSpec;
-use bevy::ecs::schedule::ScheduleLabel;
 use bevy::prelude::*;
-
-/// The steps of one advection step, in order.
-#[derive(SystemSet, Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum SphSystems {
-    Prepare,
-    Bin,
-    Density,
-    Forces,
-    Integrate,
-    Diagnostics,
-    Writeback,
-}
-
-/// Order inside [`SphSystems::Density`]: summation first, then correction matrices from it.
-#[derive(SystemSet, Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum DensitySystems {
-    Reinitialise,
-    Correct,
-}
-
-/// One acoustic sub-step (position-Verlet), run several times per advection step.
-#[derive(ScheduleLabel, Clone, Debug, PartialEq, Eq, Hash)]
-pub struct AcousticSchedule;
-
-/// The pieces of an acoustic sub-step, in order.
-#[derive(SystemSet, Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum AcousticSystems {
-    /// ρ += ½Δt·dρ/dt, then p, c from the equation of state.
-    Pressure,
-    /// dv/dt from the interface pressure p* (and de/dt for gases).
-    Momentum,
-    /// Gravity added to dv/dt.
-    BodyForces,
-    /// v += Δt·dv/dt, x += ½Δt·v.
-    Kick,
-    /// dρ/dt from the interface velocity u*, with the new velocities.
-    Continuity,
-    /// ρ += ½Δt·dρ/dt, x += ½Δt·v.
-    Finish,
-}
-
-/// The scene being simulated (as loaded, after overrides).
-#[derive(Resource, Clone, Debug)]
-pub struct ActiveScene(pub SceneSpec);
-
-/// Δt of the acoustic sub-step being taken.
-#[derive(Resource, Default, Clone, Copy, Debug)]
-pub struct SubstepDt(pub f32);
-
-/// Everything the simulation needs, for the scene's dimension. Front ends add their own plugins.
-pub struct SphPlugin {
-    pub scene: SceneSpec,
-}
-
-impl Plugin for SphPlugin {
-    fn build(&self, app: &mut App) {
-        match self.scene.dimension {
-            1 => app.add_plugins(SphCorePlugin::<1> {
-                scene: self.scene.clone(),
-            }),
-            2 => app.add_plugins(SphCorePlugin::<2> {
-                scene: self.scene.clone(),
-            }),
-            3 => app.add_plugins(SphCorePlugin::<3> {
-                scene: self.scene.clone(),
-            }),
-            d => panic!("validated scenes have dimension 1..3, got {d}"),
-        };
-    }
-}
 
 /// The dimension-specific core schedule.
 pub struct SphCorePlugin<const D: usize> {
     pub scene: SceneSpec,
-}
-
-/// Systems of the step run only while the simulation is running.
-pub fn sim_running(status: Res<SimStatus>) -> bool {
-    *status == SimStatus::Running
 }
 
 impl<const D: usize> Plugin for SphCorePlugin<D> {
@@ -159,7 +84,7 @@ impl<const D: usize> Plugin for SphCorePlugin<D> {
             .add_systems(
                 PostStartup,
                 (
-                    crate::output::checkpoint::refill_probes,
+                    super::probes::refill_probes,
                     sample_probes::<D>,
                     record_initial_energy::<D>,
                 )
@@ -193,3 +118,14 @@ impl<const D: usize> Plugin for SphCorePlugin<D> {
             .add_plugins(EffectPlugins::<D>::for_scene(&scene));
     }
 }
+
+/// Rebuilds the scheme from `scene` in place, keeping the solids' current motion.
+pub fn apply_scheme<const D: usize>(world: &mut World, scene: &SceneSpec) {
+    let mut st = world.resource_mut::<SphState<D>>();
+    let solids = std::mem::take(&mut st.scheme.solids);
+    let mut scheme = crate::scene::build::scheme::<D>(scene, &st.solids);
+    scheme.solids = solids;
+    st.scheme = scheme;
+    world.resource_mut::<crate::sim::ActiveScene>().0 = scene.clone();
+}
+

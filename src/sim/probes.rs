@@ -8,7 +8,7 @@ use crate::core::scheme::Scheme;
 use crate::core::vector::Vect;
 use crate::geometry::SolidShape;
 use crate::scene::ProbeSpec;
-use crate::scene::build::SolidGeometry;
+use crate::geometry::solid::SolidGeometry;
 use bevy::prelude::*;
 use std::time::Instant;
 
@@ -181,7 +181,7 @@ pub fn energy<const D: usize>(parts: &Particles<D>, scheme: &Scheme<D>) -> [f64;
 pub fn sample_probes<const D: usize>(
     st: Res<SphState<D>>,
     clock: Res<SimClock>,
-    scene: Res<super::plugin::ActiveScene>,
+    scene: Res<super::sets::ActiveScene>,
     mut next: ResMut<ProbeClock>,
     mut probes: Query<(&Probe, &mut ProbeSeries)>,
     mut timers: ResMut<StageTimers>,
@@ -236,3 +236,24 @@ pub fn scaled_series(
             .collect(),
     )
 }
+
+/// Probe series waiting to be put back into the probe entities once they are spawned.
+#[derive(Resource)]
+pub struct RestoredProbes(pub Vec<(String, Vec<f64>, Vec<Vec<f64>>)>);
+
+/// PostStartup (runs before the probes' first sample): refills the probe series of a resumed run.
+pub fn refill_probes(
+    mut commands: Commands,
+    restored: Option<Res<RestoredProbes>>,
+    mut probes: Query<(&Probe, &mut ProbeSeries)>,
+) {
+    let Some(restored) = restored else { return };
+    for (probe, mut series) in &mut probes {
+        if let Some((_, times, rows)) = restored.0.iter().find(|r| r.0 == probe.spec.name()) {
+            series.times = times.clone();
+            series.rows = rows.clone();
+        }
+    }
+    commands.remove_resource::<RestoredProbes>();
+}
+

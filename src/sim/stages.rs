@@ -1,7 +1,7 @@
 //! The systems of the core schedule: thin wrappers that time a stage and call the numerical core.
 
 use super::pacing::SubstepPacer;
-use super::plugin::{AcousticSchedule, SubstepDt};
+use super::sets::{AcousticSchedule, SubstepDt};
 use super::state::*;
 use crate::core::grid::{build_neighbours, sort_by_cell};
 use crate::core::integrate;

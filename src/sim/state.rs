@@ -4,7 +4,7 @@ use crate::core::grid::{CellGrid, NeighbourList};
 use crate::core::particles::Particles;
 use crate::core::scheme::Scheme;
 use crate::core::vector::Vect;
-use crate::scene::build::SolidInfo;
+use crate::geometry::solid::SolidInfo;
 use bevy::prelude::*;
 use std::time::Instant;
 
@@ -79,7 +79,8 @@ pub enum Stage {
 }
 
 impl Stage {
-    pub const ALL: [Stage; 6] = [
+    pub const COUNT: usize = 6;
+    pub const ALL: [Stage; Stage::COUNT] = [
         Stage::Sync,
         Stage::Bin,
         Stage::Density,
@@ -99,25 +100,56 @@ impl Stage {
     }
 }
 
+/// One number per [`Stage`] (seconds, milliseconds per step, …), indexed by the stage.
+#[derive(Default, Clone, Copy, Debug, PartialEq)]
+pub struct PerStage(pub [f64; Stage::COUNT]);
+
+impl PerStage {
+    pub fn total(&self) -> f64 {
+        self.0.iter().sum()
+    }
+    /// Each stage's value and the stage, in schedule order.
+    pub fn iter(&self) -> impl Iterator<Item = (Stage, f64)> + '_ {
+        Stage::ALL.into_iter().map(|s| (s, self[s]))
+    }
+    /// Stage by stage, `self − earlier`, times `scale`.
+    pub fn since(&self, earlier: &PerStage, scale: f64) -> PerStage {
+        PerStage(std::array::from_fn(|k| (self.0[k] - earlier.0[k]) * scale))
+    }
+}
+
+impl std::ops::Index<Stage> for PerStage {
+    type Output = f64;
+    fn index(&self, s: Stage) -> &f64 {
+        &self.0[s as usize]
+    }
+}
+
+impl std::ops::IndexMut<Stage> for PerStage {
+    fn index_mut(&mut self, s: Stage) -> &mut f64 {
+        &mut self.0[s as usize]
+    }
+}
+
 /// Wall-clock seconds spent per stage since the start.
 #[derive(Resource, Default, Clone, Debug)]
 pub struct StageTimers {
-    pub seconds: [f64; 6],
+    pub seconds: PerStage,
 }
 
 impl StageTimers {
     pub fn add(&mut self, stage: Stage, since: Instant) {
-        self.seconds[stage as usize] += since.elapsed().as_secs_f64();
+        self.seconds[stage] += since.elapsed().as_secs_f64();
     }
     pub fn total(&self) -> f64 {
-        self.seconds.iter().sum()
+        self.seconds.total()
     }
     /// Fraction of the timed wall time per stage.
     pub fn shares(&self) -> Vec<(&'static str, f64)> {
         let total = self.total().max(1e-12);
-        Stage::ALL
+        self.seconds
             .iter()
-            .map(|s| (s.name(), self.seconds[*s as usize] / total))
+            .map(|(s, secs)| (s.name(), secs / total))
             .collect()
     }
 }
@@ -144,4 +176,24 @@ impl WorkCounters {
             + self.shifting_pairs
             + self.energy_pairs
     }
+}
+
+/// A hash of the particle state (ids, positions, velocities, densities, pressures), for checking
+/// that two runs agree bit for bit.
+pub fn state_hash<const D: usize>(st: &SphState<D>) -> u64 {
+    use std::hash::{Hash, Hasher};
+    let p = &st.particles;
+    let mut h = std::collections::hash_map::DefaultHasher::new();
+    for i in 0..p.len() {
+        p.id[i].hash(&mut h);
+        for v in p.pos[i]
+            .0
+            .iter()
+            .chain(p.vel[i].0.iter())
+            .chain([p.rho[i], p.p[i]].iter())
+        {
+            v.to_bits().hash(&mut h);
+        }
+    }
+    h.finish()
 }

@@ -11,12 +11,10 @@
 //!   mean over 1.5 ≤ T ≤ T_end (the water reaches the obstacle at T ≈ 1.5), as `wall_noise`.
 
 use super::cases::series::high_frequency_rms;
-use crate::core::roughness::roughness;
-use crate::output::ExportPlugin;
-use crate::output::write_final_outputs;
 use crate::scene::{FrameFormat, SceneSpec, load_scene};
 use crate::sim::probes::scaled_series;
-use crate::sim::{SimClock, SimStatus, SphState, headless_app, run_headless};
+use crate::sim::{SimClock, SimStatus, run_headless};
+use crate::session::headless_app;
 use serde::Serialize;
 use std::path::Path;
 use std::time::Instant;
@@ -100,14 +98,10 @@ pub fn measure(
         overrides.push(format!("output.interval={interval}"));
     }
     let scene = load_scene(&root.join("scenes").join(file), &overrides).map_err(|e| e.to_string())?;
-    match scene.dimension {
-        2 => measure_dim::<2>(scene, variant, until, frames),
-        3 => measure_dim::<3>(scene, variant, until, frames),
-        d => Err(format!("the seed cases are 2D and 3D, not {d}D")),
-    }
+    measure_scene(scene, variant, until, frames)
 }
 
-fn measure_dim<const D: usize>(
+fn measure_scene(
     scene: SceneSpec,
     variant: &Variant,
     until: f64,
@@ -115,26 +109,13 @@ fn measure_dim<const D: usize>(
 ) -> Result<ClaimRow, String> {
     let t_scale = (G / H).sqrt();
     let h_over_dx = H / scene.particle_spacing;
-    let dx = scene.particle_spacing as f32;
     let start = Instant::now();
     let mut app = headless_app(scene, None);
+    let core = crate::session::sim(app.world());
     if let Some((dir, _)) = frames {
         std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
-        app.add_plugins(ExportPlugin::<D> {
-            dir: dir.to_owned(),
-            format: FrameFormat::Vtu,
-        });
+        core.add_export(&mut app, dir, FrameFormat::Vtu);
     }
-    // Half the fluid neighbours of a full lattice support: fewer means a free surface.
-    let min_neighbours = {
-        let st = app.world().resource::<SphState<D>>();
-        let r = st.scheme.kernel.support() / dx;
-        let full = match D {
-            2 => std::f32::consts::PI * r * r,
-            _ => 4.0 / 3.0 * std::f32::consts::PI * r * r * r,
-        };
-        (0.5 * full) as usize
-    };
     let sample_dt = 0.05 / t_scale;
     let mut next = 0.0;
     let (mut sum_p, mut sum_v, mut samples) = (0.0, 0.0, 0usize);
@@ -144,8 +125,7 @@ fn measure_dim<const D: usize>(
             return;
         }
         next += sample_dt;
-        let st = app.world().resource::<SphState<D>>();
-        let (p, v, n) = roughness(&st.particles, &st.neighbours, &st.scheme.kernel, min_neighbours);
+        let (p, v, n) = core.roughness(app.world());
         if n > 0 {
             sum_p += p;
             sum_v += v;
@@ -158,7 +138,7 @@ fn measure_dim<const D: usize>(
         _ => "finished".into(),
     };
     if let Some((dir, _)) = frames {
-        write_final_outputs::<D>(app.world_mut(), dir, wall_s)
+        core.write_final_outputs(app.world_mut(), dir, wall_s)
             .map_err(|e| format!("{}: {e}", dir.display()))?;
     }
     let end = app.world().resource::<SimClock>().time;
@@ -169,10 +149,10 @@ fn measure_dim<const D: usize>(
     } else {
         f64::NAN
     };
-    let particles = app.world().resource::<SphState<D>>().particles.len();
+    let particles = core.particles(app.world());
     Ok(ClaimRow {
         scheme: variant.key.into(),
-        dim: D,
+        dim: core.dimension(),
         h_over_dx,
         particles,
         end_time_s: end,

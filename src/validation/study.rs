@@ -2,6 +2,7 @@
 //! error metric against its wall time, the Pareto front of that trade-off, and the observed
 //! convergence order of every resolution series.
 
+pub use super::study_points::{BUNDLE_KEY, cross_product, split_values};
 use super::study_points::{PointResult, StudySpec, load_points, run_point};
 use crate::output::files::write_atomic;
 use plotters::prelude::*;
@@ -36,60 +37,19 @@ impl Run {
     }
 }
 
-/// Splits `v1,v2,...` at top-level commas (values may be JSON with commas inside).
-pub fn split_values(list: &str) -> Vec<String> {
-    let (mut out, mut cur, mut depth, mut quoted) = (vec![], String::new(), 0i32, false);
-    for ch in list.chars() {
-        match ch {
-            '"' => quoted = !quoted,
-            '{' | '[' if !quoted => depth += 1,
-            '}' | ']' if !quoted => depth -= 1,
-            ',' if depth == 0 && !quoted => {
-                out.push(std::mem::take(&mut cur));
-                continue;
-            }
-            _ => {}
+impl From<PointResult> for Run {
+    fn from(p: PointResult) -> Self {
+        Run {
+            settings: p.settings,
+            error: p.error.unwrap_or(f64::INFINITY),
+            wall_s: p.wall_s.unwrap_or(f64::NAN),
+            particles: p.particles,
+            steps: p.steps,
+            dx: p.dx.unwrap_or(f64::NAN),
+            pareto: false,
+            failure: p.failure,
         }
-        cur.push(ch);
     }
-    out.push(cur);
-    out.into_iter()
-        .map(|s| s.trim().to_owned())
-        .filter(|s| !s.is_empty())
-        .collect()
-}
-
-/// The cross product of `key=v1,v2` specifications as override lists. The key `with` takes
-/// bundles: each value is one or more `key=value` assignments joined by `&`, for settings that
-/// only make sense together (`with=scheme="Riemann"&riemann.dissipation="Full",scheme=...`).
-pub const BUNDLE_KEY: &str = "with";
-
-pub fn cross_product(varies: &[String]) -> Result<Vec<Vec<String>>, String> {
-    let mut runs = vec![vec![]];
-    for v in varies {
-        let (key, list) = v
-            .split_once('=')
-            .ok_or_else(|| format!("--vary {v}: expected key=v1,v2,..."))?;
-        let values = split_values(list);
-        if values.is_empty() {
-            return Err(format!("--vary {v}: no values"));
-        }
-        runs = runs
-            .into_iter()
-            .flat_map(|r: Vec<String>| {
-                values.iter().map(move |val| {
-                    let mut r = r.clone();
-                    if key.trim() == BUNDLE_KEY {
-                        r.extend(val.split('&').map(|a| a.trim().to_owned()));
-                    } else {
-                        r.push(format!("{}={val}", key.trim()));
-                    }
-                    r
-                })
-            })
-            .collect();
-    }
-    Ok(runs)
 }
 
 /// Marks the runs no other run beats in both error and wall time.
@@ -193,7 +153,7 @@ pub fn collect(dir: &Path) -> Result<Vec<Run>, String> {
     } else {
         machines
     };
-    let mut runs: Vec<Run> = points.into_iter().map(PointResult::into_run).collect();
+    let mut runs: Vec<Run> = points.into_iter().map(Run::from).collect();
     mark_pareto(&mut runs);
     let orders = convergence_orders(&runs);
     std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;

@@ -3,7 +3,6 @@
 //! as the tasks of a batch job — and the table is always built from the files.
 
 use super::cases::{CASES, SIMULATION_FAILED, Setup, run_case};
-use super::study::{Run, cross_product};
 use crate::output::files::write_atomic;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -101,21 +100,6 @@ pub struct PointResult {
     /// The Slurm job (`SLURM_ARRAY_JOB_ID`) when the point ran as an array task: tasks may
     /// share a node and run at the same time.
     pub slurm_job: Option<String>,
-}
-
-impl PointResult {
-    pub fn into_run(self) -> Run {
-        Run {
-            settings: self.settings,
-            error: self.error.unwrap_or(f64::INFINITY),
-            wall_s: self.wall_s.unwrap_or(f64::NAN),
-            particles: self.particles,
-            steps: self.steps,
-            dx: self.dx.unwrap_or(f64::NAN),
-            pareto: false,
-            failure: self.failure,
-        }
-    }
 }
 
 fn point_path(dir: &Path, index: usize) -> PathBuf {
@@ -241,4 +225,60 @@ pub fn load_points(spec: &StudySpec, dir: &Path) -> Result<Vec<PointResult>, Str
         ));
     }
     Ok(found)
+}
+
+/// Splits `v1,v2,...` at top-level commas (values may be JSON with commas inside).
+pub fn split_values(list: &str) -> Vec<String> {
+    let (mut out, mut cur, mut depth, mut quoted) = (vec![], String::new(), 0i32, false);
+    for ch in list.chars() {
+        match ch {
+            '"' => quoted = !quoted,
+            '{' | '[' if !quoted => depth += 1,
+            '}' | ']' if !quoted => depth -= 1,
+            ',' if depth == 0 && !quoted => {
+                out.push(std::mem::take(&mut cur));
+                continue;
+            }
+            _ => {}
+        }
+        cur.push(ch);
+    }
+    out.push(cur);
+    out.into_iter()
+        .map(|s| s.trim().to_owned())
+        .filter(|s| !s.is_empty())
+        .collect()
+}
+
+/// The cross product of `key=v1,v2` specifications as override lists. The key `with` takes
+/// bundles: each value is one or more `key=value` assignments joined by `&`, for settings that
+/// only make sense together (`with=scheme="Riemann"&riemann.dissipation="Full",scheme=...`).
+pub const BUNDLE_KEY: &str = "with";
+
+pub fn cross_product(varies: &[String]) -> Result<Vec<Vec<String>>, String> {
+    let mut runs = vec![vec![]];
+    for v in varies {
+        let (key, list) = v
+            .split_once('=')
+            .ok_or_else(|| format!("--vary {v}: expected key=v1,v2,..."))?;
+        let values = split_values(list);
+        if values.is_empty() {
+            return Err(format!("--vary {v}: no values"));
+        }
+        runs = runs
+            .into_iter()
+            .flat_map(|r: Vec<String>| {
+                values.iter().map(move |val| {
+                    let mut r = r.clone();
+                    if key.trim() == BUNDLE_KEY {
+                        r.extend(val.split('&').map(|a| a.trim().to_owned()));
+                    } else {
+                        r.push(format!("{}={val}", key.trim()));
+                    }
+                    r
+                })
+            })
+            .collect();
+    }
+    Ok(runs)
 }

@@ -4,7 +4,8 @@
 use bevy::ecs::schedule::{ScheduleLabel, Schedules};
 use bevy::prelude::*;
 use sluice::scene::{SceneSpec, load_scene};
-use sluice::sim::{SimStatus, headless_app, run_headless};
+use sluice::sim::{SimStatus, run_headless};
+use sluice::session::headless_app;
 use std::path::Path;
 
 /// Loads `scenes/<name>` with overrides; panics with the scene error (tests only).

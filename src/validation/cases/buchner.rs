@@ -70,7 +70,7 @@ pub(super) fn buchner(setup: &Setup) -> Result<CaseResult, String> {
                 reason: "the quasi-static run-up load: hydrostatics of the water against the wall, insensitive to the impact's timing",
             },
         ],
-        particles: particles::<2>(&app),
+        particles: particles(&app),
         dx,
         wall_s: wall,
         steps: steps(&app),

@@ -75,7 +75,7 @@ pub(super) fn hydrostatic(setup: &Setup) -> Result<CaseResult, String> {
                 reason: "the kernel-smoothed pressure drops within h of the free surface and the floor corner (~2h/H)",
             },
         ],
-        particles: particles::<2>(&app),
+        particles: particles(&app),
         dx,
         wall_s: wall,
         steps: steps(&app),

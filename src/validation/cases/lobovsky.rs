@@ -147,7 +147,7 @@ pub(super) fn lobovsky(setup: &Setup) -> Result<CaseResult, String> {
         y_label: "p/(ρgH), h/H".into(),
         curves,
         metrics,
-        particles: particles::<2>(&app),
+        particles: particles(&app),
         dx,
         wall_s: wall,
         steps: steps(&app),

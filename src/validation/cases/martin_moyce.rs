@@ -173,7 +173,7 @@ pub(super) fn martin_moyce(setup: &Setup) -> Result<CaseResult, String> {
                 reason: "late points carry the digitisation (±1.5 %) and tip-resolution (±2 %) errors without the start's: at Z ≈ 3 a 0.02 error in Z is under 1 %",
             },
         ],
-        particles: particles::<2>(&app),
+        particles: particles(&app),
         dx,
         wall_s: wall,
         steps: steps(&app),

@@ -13,7 +13,8 @@ mod wall_noise;
 
 pub(crate) use super::{CaseResult, Curve, Metric};
 use crate::scene::{SceneSpec, load_scene};
-use crate::sim::{SimStatus, SphState, headless_app, run_headless};
+use crate::sim::{SimStatus, run_headless};
+use crate::session::headless_app;
 pub(crate) use bevy::prelude::*;
 use std::path::Path;
 use std::time::Instant;
@@ -73,8 +74,8 @@ pub(super) fn run_to_the_end_or_failure(
     (app, t0.elapsed().as_secs_f64(), failed)
 }
 
-pub(super) fn particles<const D: usize>(app: &App) -> usize {
-    app.world().resource::<SphState<D>>().particles.len()
+pub(super) fn particles(app: &App) -> usize {
+    crate::session::sim(app.world()).particles(app.world())
 }
 
 pub(super) fn steps(app: &App) -> u64 {

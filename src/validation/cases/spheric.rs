@@ -113,7 +113,7 @@ pub(super) fn spheric(setup: &Setup) -> Result<CaseResult, String> {
         y_label: "h/H, p/(ρgH)".into(),
         curves,
         metrics,
-        particles: particles::<3>(&app),
+        particles: particles(&app),
         dx,
         wall_s: wall,
         steps: steps(&app),

@@ -66,7 +66,7 @@ pub(super) fn taylor_green(setup: &Setup) -> Result<CaseResult, String> {
             unit: "",
             reason,
         }],
-        particles: particles::<2>(&app),
+        particles: particles(&app),
         dx,
         wall_s: wall,
         steps: steps(&app),

@@ -50,7 +50,7 @@ pub(super) fn wall_noise(setup: &Setup) -> Result<CaseResult, String> {
         noise.push(high_frequency_rms(&sim, *WINDOW.start()..=end, WIDTH));
         curves.push(Curve::simulated(label, sim));
         wall_s += wall;
-        particles_n = particles::<2>(&app);
+        particles_n = particles(&app);
         steps_n += steps(&app);
     }
     let [riemann, classic] = [noise[0], noise[1]];

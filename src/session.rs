@@ -1,0 +1,169 @@
+//! The boundary between the simulation and its front ends: [`SphPlugin`] matches the scene's
+//! dimension once, here, and installs a [`SimHandle`], one type whose methods hide the
+//! dimension (checkpoints, summary, frames for the window, particle counts, exports). The host,
+//! the CLI, the bench and the validation cases go through it and never name `D`.
+
+use crate::output::checkpoint::{self, Checkpoint};
+use crate::output::export::{self, ExportPlugin, Summary};
+use crate::sandbox::frame::Frame;
+use crate::scene::{FrameFormat, SceneSpec};
+use crate::sim::SphState;
+use crate::sim::plugin::SphCorePlugin;
+use bevy::app::{TaskPoolOptions, TaskPoolPlugin};
+use bevy::prelude::*;
+use bevy::time::TimeUpdateStrategy;
+use std::path::Path;
+use std::sync::Arc;
+
+/// What a front end may do with a simulation, whatever its dimension.
+pub trait Simulation: Send + Sync + 'static {
+    fn dimension(&self) -> usize;
+    /// Adds the dimension's core schedule for `scene` to `app`.
+    fn install(&self, app: &mut App, scene: SceneSpec);
+    /// Particles `scene` generates (fluid and boundary), without an app.
+    fn count_particles(&self, scene: &SceneSpec) -> usize;
+    /// Particles in the app's core state.
+    fn particles(&self, world: &World) -> usize;
+    /// Hash of the particle state (equal hashes: bitwise-identical runs).
+    fn state_hash(&self, world: &World) -> u64;
+    /// The whole run state as checkpoint bytes.
+    fn encode(&self, world: &mut World) -> std::io::Result<Vec<u8>>;
+    /// Writes the checkpoint file into `dir`.
+    fn write_checkpoint(&self, world: &mut World, dir: &Path) -> std::io::Result<()>;
+    /// Puts a decoded checkpoint into the app.
+    fn restore(&self, ck: Checkpoint, world: &mut World) -> Result<(), String>;
+    /// Frames written at the scene's output interval into `dir`.
+    fn add_export(&self, app: &mut App, dir: &Path, format: FrameFormat);
+    fn summary(&self, world: &World, wall_time_s: f64) -> Summary;
+    /// Probe CSVs, the scene as run and `summary.json`.
+    fn write_final_outputs(
+        &self,
+        world: &mut World,
+        dir: &Path,
+        wall_time_s: f64,
+    ) -> std::io::Result<Summary>;
+    /// A picture of the current state for the window.
+    fn frame(&self, world: &mut World) -> Frame;
+    /// Rebuilds the scheme from `scene` in place (live parameters), keeping the solids' motion.
+    fn apply_scheme(&self, world: &mut World, scene: &SceneSpec);
+    /// Pressure and velocity roughness of the current state and the particles measured
+    /// (`core::roughness`), counting particles with fewer than half a full support's lattice
+    /// neighbours as free surface (the seed paper's claim, `sluice seed`).
+    fn roughness(&self, world: &World) -> (f64, f64, usize);
+}
+
+/// The simulation of one dimension.
+struct Core<const D: usize>;
+
+impl<const D: usize> Simulation for Core<D> {
+    fn dimension(&self) -> usize {
+        D
+    }
+    fn install(&self, app: &mut App, scene: SceneSpec) {
+        app.add_plugins(SphCorePlugin::<D> { scene });
+    }
+    fn count_particles(&self, scene: &SceneSpec) -> usize {
+        crate::scene::build::build_particles::<D>(scene).0.len()
+    }
+    fn particles(&self, world: &World) -> usize {
+        world.resource::<SphState<D>>().particles.len()
+    }
+    fn state_hash(&self, world: &World) -> u64 {
+        checkpoint::state_hash(world.resource::<SphState<D>>())
+    }
+    fn encode(&self, world: &mut World) -> std::io::Result<Vec<u8>> {
+        checkpoint::encode::<D>(world)
+    }
+    fn write_checkpoint(&self, world: &mut World, dir: &Path) -> std::io::Result<()> {
+        checkpoint::write::<D>(world, dir)
+    }
+    fn restore(&self, ck: Checkpoint, world: &mut World) -> Result<(), String> {
+        ck.restore::<D>(world)
+    }
+    fn add_export(&self, app: &mut App, dir: &Path, format: FrameFormat) {
+        app.add_plugins(ExportPlugin::<D> {
+            dir: dir.to_owned(),
+            format,
+        });
+    }
+    fn summary(&self, world: &World, wall_time_s: f64) -> Summary {
+        export::summary::<D>(world, wall_time_s)
+    }
+    fn write_final_outputs(
+        &self,
+        world: &mut World,
+        dir: &Path,
+        wall_time_s: f64,
+    ) -> std::io::Result<Summary> {
+        export::write_final_outputs::<D>(world, dir, wall_time_s)
+    }
+    fn frame(&self, world: &mut World) -> Frame {
+        crate::sandbox::frame::frame_of::<D>(world)
+    }
+    fn apply_scheme(&self, world: &mut World, scene: &SceneSpec) {
+        crate::sim::plugin::apply_scheme::<D>(world, scene)
+    }
+    fn roughness(&self, world: &World) -> (f64, f64, usize) {
+        let st = world.resource::<SphState<D>>();
+        // Half the fluid neighbours of a full lattice support: fewer means a free surface.
+        let r = st.scheme.kernel.support() / st.dx;
+        let full = match D {
+            1 => 2.0 * r,
+            2 => std::f32::consts::PI * r * r,
+            _ => 4.0 / 3.0 * std::f32::consts::PI * r * r * r,
+        };
+        crate::core::roughness::roughness(
+            &st.particles,
+            &st.neighbours,
+            &st.scheme.kernel,
+            (0.5 * full) as usize,
+        )
+    }
+}
+
+/// The simulation for a scene of dimension `d`: the one place a runtime dimension becomes a
+/// type. Scenes are validated to 1..=3 on load; anything else is an error, never a fallback.
+pub fn for_dimension(d: usize) -> Result<Arc<dyn Simulation>, String> {
+    match d {
+        1 => Ok(Arc::new(Core::<1>)),
+        2 => Ok(Arc::new(Core::<2>)),
+        3 => Ok(Arc::new(Core::<3>)),
+        d => Err(format!("a scene has dimension 1, 2 or 3, not {d}")),
+    }
+}
+
+/// The app's simulation, as [`SphPlugin`] installed it.
+#[derive(Resource, Clone)]
+pub struct SimHandle(pub Arc<dyn Simulation>);
+
+/// The simulation of the app whose world this is (cheap: an `Arc`).
+pub fn sim(world: &World) -> Arc<dyn Simulation> {
+    world.resource::<SimHandle>().0.clone()
+}
+
+/// Everything the simulation needs, for the scene's dimension. Front ends add their own plugins.
+pub struct SphPlugin {
+    pub scene: SceneSpec,
+}
+
+impl Plugin for SphPlugin {
+    fn build(&self, app: &mut App) {
+        // Loaded scenes are validated; a hand-built one with a bad dimension stops here with why.
+        let core = for_dimension(self.scene.dimension).unwrap_or_else(|e| panic!("{e}"));
+        core.install(app, self.scene.clone());
+        app.insert_resource(SimHandle(core));
+    }
+}
+
+/// A windowless app running `scene`: every `update` runs exactly one fixed step, i.e. one
+/// advection step, as fast as the machine allows.
+pub fn headless_app(scene: SceneSpec, threads: Option<usize>) -> App {
+    let n = crate::sim::app::thread_budget(threads);
+    let mut app = App::new();
+    app.add_plugins(MinimalPlugins.set(TaskPoolPlugin {
+        task_pool_options: TaskPoolOptions::with_num_threads(n),
+    }))
+    .insert_resource(TimeUpdateStrategy::FixedTimesteps(1))
+    .add_plugins(SphPlugin { scene });
+    app
+}

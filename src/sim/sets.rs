@@ -1,0 +1,61 @@
+//! The schedule's vocabulary: the ordered system sets of an advection step, the acoustic
+//! sub-step schedule and its sets, and the resources every stage reads. `plugin.rs` assembles
+//! them; stages, effects, entities and probes place their systems by these names.
+
+use super::state::SimStatus;
+use crate::scene::SceneSpec;
+use bevy::ecs::schedule::ScheduleLabel;
+use bevy::prelude::*;
+
+/// The steps of one advection step, in order.
+#[derive(SystemSet, Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum SphSystems {
+    Prepare,
+    Bin,
+    Density,
+    Forces,
+    Integrate,
+    Diagnostics,
+    Writeback,
+}
+
+/// Order inside [`SphSystems::Density`]: summation first, then correction matrices from it.
+#[derive(SystemSet, Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum DensitySystems {
+    Reinitialise,
+    Correct,
+}
+
+/// One acoustic sub-step (position-Verlet), run several times per advection step.
+#[derive(ScheduleLabel, Clone, Debug, PartialEq, Eq, Hash)]
+pub struct AcousticSchedule;
+
+/// The pieces of an acoustic sub-step, in order.
+#[derive(SystemSet, Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum AcousticSystems {
+    /// ρ += ½Δt·dρ/dt, then p, c from the equation of state.
+    Pressure,
+    /// dv/dt from the interface pressure p* (and de/dt for gases).
+    Momentum,
+    /// Gravity added to dv/dt.
+    BodyForces,
+    /// v += Δt·dv/dt, x += ½Δt·v.
+    Kick,
+    /// dρ/dt from the interface velocity u*, with the new velocities.
+    Continuity,
+    /// ρ += ½Δt·dρ/dt, x += ½Δt·v.
+    Finish,
+}
+
+/// The scene being simulated (as loaded, after overrides).
+#[derive(Resource, Clone, Debug)]
+pub struct ActiveScene(pub SceneSpec);
+
+/// Δt of the acoustic sub-step being taken.
+#[derive(Resource, Default, Clone, Copy, Debug)]
+pub struct SubstepDt(pub f32);
+
+/// Systems of the step run only while the simulation is running.
+pub fn sim_running(status: Res<SimStatus>) -> bool {
+    *status == SimStatus::Running
+}
