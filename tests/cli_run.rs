@@ -254,7 +254,7 @@ fn gravity_along_x_starts_hydrostatic_along_x() {
             continue;
         }
         let exact = rho0 * g * (x_max - parts.pos[i][0] as f64);
-        let p = parts.p[i] as f64;
+        let p = parts.pressure[i] as f64;
         assert!(
             (p - exact).abs() <= 1e-4 * exact.max(1.0),
             "particle at {:?}: p = {p}, ρ0|g|(x_max − x) = {exact}",

@@ -22,7 +22,7 @@ mod common;
 use bevy::prelude::*;
 use sluice::core::particles::Kind;
 use sluice::scene::SceneSpec;
-use sluice::scene::build::derive;
+use sluice::scene::build::derived_numbers;
 use sluice::sim::probes::{Probe, ProbeSeries, energy};
 use sluice::sim::{SimStatus, SphState, run_headless};
 use sluice::session::headless_app;
@@ -61,7 +61,7 @@ fn run_case<const D: usize>(
     overshoot: f64,
     case: CaseCheck<D>,
 ) -> Outcome {
-    let d = derive(&scene);
+    let d = derived_numbers(&scene);
     let gas = matches!(
         scene.fluid.eos,
         sluice::core::eos::EquationOfState::IdealGas { .. }
@@ -82,7 +82,7 @@ fn run_case<const D: usize>(
         for i in 0..p.len() {
             let ok = p.pos[i].0.iter().chain(&p.vel[i].0).all(|x| x.is_finite())
                 && p.rho[i].is_finite()
-                && p.p[i].is_finite();
+                && p.pressure[i].is_finite();
             finite &= ok;
             if p.kind[i].is_fluid() && !gas {
                 let dev = ((p.rho[i] as f64 - rho0) / rho0).abs();
@@ -390,7 +390,7 @@ fn strong_gas_shock_stays_positive() {
             let p = &st.particles;
             let min = (0..p.len())
                 .filter(|&i| p.kind[i].is_fluid())
-                .map(|i| p.rho[i].min(p.p[i]) as f64)
+                .map(|i| p.rho[i].min(p.pressure[i]) as f64)
                 .fold(f64::MAX, f64::min);
             *v = if v.is_nan() { min } else { v.min(min) };
         },

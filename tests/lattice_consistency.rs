@@ -71,8 +71,8 @@ fn check_consistency<const D: usize>(kind: KernelKind, tol_w: f32, tol_m: f32) {
         let mut m = Mat::<D>::ZERO;
         for pair in list.of(i) {
             sum_w += vol * k.value(pair.r);
-            sum_grad += pair.e * (vol * pair.dw);
-            m += pair.e.outer(pair.e) * (vol * pair.r * pair.dw);
+            sum_grad += pair.unit * (vol * pair.dw);
+            m += pair.unit.outer(pair.unit) * (vol * pair.r * pair.dw);
         }
         assert!(
             (sum_w - 1.0).abs() < tol_w,
@@ -124,7 +124,7 @@ fn check_correction<const D: usize>(jitter: f32) {
         let mut grad = Vect::<D>::ZERO;
         for pair in list.of(i) {
             let j = pair.j as usize;
-            grad += p.correction[i].mul_vec(pair.e * pair.dw)
+            grad += p.correction[i].mul_vec(pair.unit * pair.dw)
                 * (p.volume(j) * (f(p.pos[j]) - f(p.pos[i])));
         }
         worst = worst.max((grad - a).norm() / a.norm());

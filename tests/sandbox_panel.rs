@@ -75,7 +75,7 @@ fn the_inspector_reads_the_particle_through_its_entity() {
             st.particles.pos[k].0,
             "current, not a step late"
         );
-        assert_eq!(seen.state.pressure, st.particles.p[k]);
+        assert_eq!(seen.state.pressure, st.particles.pressure[k]);
         assert_eq!(
             h.app()
                 .world()
@@ -194,7 +194,7 @@ fn dragging_moves_an_obstacle_whose_particles_carry_its_velocity() {
         }
     }
     // Never faster than U_ref, whatever the cursor does.
-    let u_ref = sluice::scene::build::derive(h.scene()).reference_velocity;
+    let u_ref = sluice::scene::build::derived_numbers(h.scene()).reference_velocity;
     assert!(v.norm() <= u_ref * 1.0001);
     for _ in 0..200 {
         h.step();

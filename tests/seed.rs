@@ -125,7 +125,7 @@ fn foot_pressure_error<const D: usize>(name: &str, overrides: &[&str], until: f6
         let (x, y) = (p.pos[i][0] as f64, p.pos[i][D - 1] as f64);
         if p.kind[i].is_fluid() && x < 0.05 && y < dx {
             let exact = RHO0 * G * (H - y);
-            worst = worst.max((p.p[i] as f64 - exact).abs() / (RHO0 * G * H));
+            worst = worst.max((p.pressure[i] as f64 - exact).abs() / (RHO0 * G * H));
             n += 1;
         }
     }

@@ -24,7 +24,7 @@ pub fn moment_matrix<const D: usize>(
         let j = pair.j as usize;
         let vol_j = parts.mass[j] / parts.rho[j];
         // (r_j − r_i) = r e and ∇_i W = dw e, so the outer product is r·dw·(e ⊗ e).
-        m += pair.e.outer(pair.e) * (vol_j * pair.r * pair.dw);
+        m += pair.unit.outer(pair.unit) * (vol_j * pair.r * pair.dw);
     }
     m
 }

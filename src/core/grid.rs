@@ -17,10 +17,10 @@ pub struct Pair<const D: usize> {
     pub j: u32,
     /// |r_j − r_i|.
     pub r: f32,
-    /// −dW/dr ≥ 0, so that ∇_i W_ij = dw · e.
+    /// −dW/dr ≥ 0, so that ∇_i W_ij = dw · unit.
     pub dw: f32,
-    /// e = (r_j − r_i)/|r_j − r_i|.
-    pub e: Vect<D>,
+    /// The unit vector (r_j − r_i)/|r_j − r_i| (e_ij in the equations' comments).
+    pub unit: Vect<D>,
 }
 
 /// Cell bookkeeping for particles sorted by cell.
@@ -306,7 +306,7 @@ pub fn build_neighbours<const D: usize>(
                             j: j as u32,
                             r,
                             dw: -own.derivative(r),
-                            e: d / r,
+                            unit: d / r,
                         });
                     };
                     if grid.periodic.is_some() {
@@ -369,7 +369,7 @@ mod tests {
                 found.insert((p.id[i], p.id[pair.j as usize]));
                 let d = image(p.pos[pair.j as usize] - p.pos[i]);
                 assert!((pair.r - d.norm()).abs() < 1e-6);
-                assert!((pair.e * pair.r - d).norm() < 1e-5);
+                assert!((pair.unit * pair.r - d).norm() < 1e-5);
             }
         }
         let mut brute = BTreeSet::new();

@@ -19,7 +19,11 @@ pub fn advection_dt<const D: usize>(
     viscous: bool,
 ) -> f32 {
     let vmax = max_speed(parts);
-    let h = if scheme.adaptive() { smallest_fluid_h(parts) } else { scheme.h() };
+    let h = if scheme.adaptive() {
+        smallest_fluid_h(parts)
+    } else {
+        scheme.h()
+    };
     let mut dt = scheme.cfl.advection * h / vmax.max(scheme.reference_velocity).max(1e-12);
     if viscous && scheme.viscosity > 0.0 {
         let nu = scheme.viscosity / scheme.eos.rho0;
@@ -36,7 +40,9 @@ pub fn acoustic_dt<const D: usize>(parts: &Particles<D>, scheme: &Scheme<D>) -> 
             .into_par_iter()
             .with_min_len(1024)
             .filter(|&i| parts.kind[i].is_fluid())
-            .map(|i| scheme.cfl.acoustic * parts.h[i] / (parts.c[i] + parts.vel[i].norm()).max(1e-12))
+            .map(|i| {
+                scheme.cfl.acoustic * parts.h[i] / (parts.c[i] + parts.vel[i].norm()).max(1e-12)
+            })
             .reduce(|| f32::MAX, f32::min);
     }
     let signal = (0..parts.len())
@@ -88,9 +94,9 @@ pub fn kick_density<const D: usize>(parts: &mut Particles<D>, dt: f32) {
 pub fn kick_velocity<const D: usize>(parts: &mut Particles<D>, dt: f32) {
     let Particles {
         vel,
-        e,
+        energy: e,
         acc,
-        de,
+        energy_rate: de,
         acc_prior,
         kind,
         ..
@@ -133,9 +139,15 @@ pub fn add_body_force<const D: usize>(parts: &mut Particles<D>, g: Vect<D>) {
 pub fn update_pressure<const D: usize>(parts: &mut Particles<D>, scheme: &Scheme<D>) {
     let eos = scheme.eos;
     let Particles {
-        rho, e, p, c, kind, ..
+        rho,
+        energy: e,
+        pressure,
+        c,
+        kind,
+        ..
     } = parts;
-    p.par_iter_mut()
+    pressure
+        .par_iter_mut()
         .zip(c.par_iter_mut())
         .enumerate()
         .with_min_len(1024)
@@ -159,9 +171,14 @@ pub fn update_pressure<const D: usize>(parts: &mut Particles<D>, scheme: &Scheme
 pub fn floor_pressure<const D: usize>(parts: &mut Particles<D>, eos: &Eos, floor: f32) -> u64 {
     let rho_floor = eos.density_for_pressure(floor);
     let Particles {
-        rho, p, c, kind, ..
+        rho,
+        pressure,
+        c,
+        kind,
+        ..
     } = parts;
-    p.par_iter_mut()
+    pressure
+        .par_iter_mut()
         .zip(rho.par_iter_mut())
         .zip(c.par_iter_mut())
         .zip(kind.par_iter())
@@ -196,7 +213,16 @@ mod tests {
             (Kind::Fluid, 300.0),
             (Kind::Boundary(0), -500.0),
         ] {
-            p.push(kind, Vect::ZERO, Vect::ZERO, 999.0, pressure, 20.0, 0.0, 1.0);
+            p.push(
+                kind,
+                Vect::ZERO,
+                Vect::ZERO,
+                999.0,
+                pressure,
+                20.0,
+                0.0,
+                1.0,
+            );
         }
         let eos = Eos {
             law: crate::core::eos::EquationOfState::Linear,
@@ -204,7 +230,7 @@ mod tests {
             c0: 20.0,
         };
         assert_eq!(floor_pressure(&mut p, &eos, 0.0), 1);
-        assert_eq!(p.p, vec![0.0, 300.0, -500.0]);
+        assert_eq!(p.pressure, vec![0.0, 300.0, -500.0]);
         // The floored particle sits at the floor's density (ρ0 for 0 Pa); the others keep theirs.
         assert_eq!(p.rho, vec![1000.0, 999.0, 999.0]);
         // A cavitation floor below every pressure changes nothing.

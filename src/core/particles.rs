@@ -26,11 +26,11 @@ pub struct Particles<const D: usize> {
     pub pos: Vec<Vect<D>>,
     pub vel: Vec<Vect<D>>,
     pub rho: Vec<f32>,
-    pub p: Vec<f32>,
+    pub pressure: Vec<f32>,
     /// Sound speed, refreshed with the pressure.
     pub c: Vec<f32>,
     /// Specific internal energy (gases; zero for liquids).
-    pub e: Vec<f32>,
+    pub energy: Vec<f32>,
     pub mass: Vec<f32>,
     pub kind: Vec<Kind>,
     /// Stable identity, unchanged by sorting (the ECS maps it to an entity).
@@ -38,7 +38,7 @@ pub struct Particles<const D: usize> {
     /// Rates from the last pair evaluation: dρ/dt, dv/dt from pressure, de/dt.
     pub drho: Vec<f32>,
     pub acc: Vec<Vect<D>>,
-    pub de: Vec<f32>,
+    pub energy_rate: Vec<f32>,
     /// Accelerations held fixed over an advection step (viscosity).
     pub acc_prior: Vec<Vect<D>>,
     /// Kernel gradient correction matrices B_i (identity when correction is off).
@@ -80,14 +80,14 @@ impl<const D: usize> Particles<D> {
         self.pos.push(pos);
         self.vel.push(vel);
         self.rho.push(rho);
-        self.p.push(p);
+        self.pressure.push(p);
         self.c.push(c);
-        self.e.push(e);
+        self.energy.push(e);
         self.mass.push(mass);
         self.kind.push(kind);
         self.drho.push(0.0);
         self.acc.push(Vect::ZERO);
-        self.de.push(0.0);
+        self.energy_rate.push(0.0);
         self.acc_prior.push(Vect::ZERO);
         self.correction.push(Mat::IDENTITY);
         self.normal.push(Vect::ZERO);
@@ -111,15 +111,15 @@ impl<const D: usize> Particles<D> {
         gather(&mut self.pos, order);
         gather(&mut self.vel, order);
         gather(&mut self.rho, order);
-        gather(&mut self.p, order);
+        gather(&mut self.pressure, order);
         gather(&mut self.c, order);
-        gather(&mut self.e, order);
+        gather(&mut self.energy, order);
         gather(&mut self.mass, order);
         gather(&mut self.kind, order);
         gather(&mut self.id, order);
         gather(&mut self.drho, order);
         gather(&mut self.acc, order);
-        gather(&mut self.de, order);
+        gather(&mut self.energy_rate, order);
         gather(&mut self.acc_prior, order);
         gather(&mut self.correction, order);
         gather(&mut self.normal, order);

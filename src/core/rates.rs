@@ -36,7 +36,7 @@ pub fn peers<const D: usize>(parts: &Particles<D>) -> Vec<Peer<D>> {
         .with_min_len(1024)
         .map(|i| Peer {
             vel: parts.vel[i],
-            p: parts.p[i],
+            p: parts.pressure[i],
             rho: parts.rho[i],
             c: parts.c[i],
             vol: parts.mass[i] / parts.rho[i],
@@ -86,10 +86,16 @@ fn solve_pair<const D: usize>(
     // from i's own, so its whole difference p_L − p_w is static and no pressure-driven flux
     // crosses a wall.
     let (v_j, p_j, rho_j, c_j, head) = if !wall {
-        let head = scheme.gravity.dot(pair.e) * pair.r;
-        (other.vel, other.p, other.rho, other.c, -0.5 * (me.rho + other.rho) * head)
+        let head = scheme.gravity.dot(pair.unit) * pair.r;
+        (
+            other.vel,
+            other.p,
+            other.rho,
+            other.c,
+            -0.5 * (me.rho + other.rho) * head,
+        )
     } else {
-        let lift = wall_lift(scheme, other.owner, pair.e, pair.r);
+        let lift = wall_lift(scheme, other.owner, pair.unit, pair.r);
         let p_w = match scheme.riemann.wall_pressure {
             WallPressure::Clamped => me.p.max(0.0) + me.rho * lift.max(0.0),
             WallPressure::Extrapolated => (me.p + me.rho * lift).max(0.0),
@@ -111,19 +117,19 @@ fn solve_pair<const D: usize>(
         rho: me.rho,
         p: me.p,
         c: me.c,
-        u: me.vel.dot(pair.e),
+        u: me.vel.dot(pair.unit),
     };
     let right = SideState {
         rho: rho_j,
         p: p_j,
         c: c_j,
-        u: v_j.dot(pair.e),
+        u: v_j.dot(pair.unit),
     };
     let star = scheme
         .pair_scheme
         .solve(&scheme.riemann, &left, &right, pair.r, h, head);
     // v* = u* e + the mean tangential velocity, so v_i − v* = ½(v_i − v_j) + (½(U_L+U_R) − u*) e.
-    let rel = (me.vel - v_j) * 0.5 + pair.e * (0.5 * (left.u + right.u) - star.u_star);
+    let rel = (me.vel - v_j) * 0.5 + pair.unit * (0.5 * (left.u + right.u) - star.u_star);
     (star, rel, other.vol)
 }
 
@@ -207,7 +213,11 @@ impl<'p> GradH<'p> {
     /// summation density at fixed h (Price 2012 eq. 29) with the Riemann solver's v*.
     #[inline(always)]
     fn continuity_weight<const D: usize>(&self, i: usize, me: &Peer<D>, other: &Peer<D>) -> f32 {
-        let rho_j = if other.owner == FLUID { other.rho } else { me.rho };
+        let rho_j = if other.owner == FLUID {
+            other.rho
+        } else {
+            me.rho
+        };
         2.0 * other.vol * rho_j / self.omega[i]
     }
 }
@@ -229,14 +239,15 @@ pub fn momentum_rates<const D: usize>(
         if let Some(g) = &grad_h {
             for pair in pairs {
                 let (star, _, _) = solve_pair(&peers, normals, scheme, me, pair, g.pair_h(i, pair));
-                let w = g.momentum_weight(i, me, &peers[pair.j as usize], pair, g.other_slope(pair));
-                force += pair.e * (w * star.p_star);
+                let w =
+                    g.momentum_weight(i, me, &peers[pair.j as usize], pair, g.other_slope(pair));
+                force += pair.unit * (w * star.p_star);
             }
             return -force;
         }
         for pair in pairs {
             let (star, _, vol_j) = solve_pair(&peers, normals, scheme, me, pair, h);
-            force += pair.e * (pair.dw * vol_j * star.p_star);
+            force += pair.unit * (pair.dw * vol_j * star.p_star);
         }
         force * (-2.0 / me.rho)
     })
@@ -267,13 +278,13 @@ pub fn continuity_rates<const D: usize>(
             for pair in pairs {
                 let (_, rel, _) = solve_pair(&peers, normals, scheme, me, pair, g.pair_h(i, pair));
                 let w = g.continuity_weight(i, me, &peers[pair.j as usize]);
-                div += w * pair.dw * rel.dot(b.mul_vec(pair.e));
+                div += w * pair.dw * rel.dot(b.mul_vec(pair.unit));
             }
             return div;
         }
         for pair in pairs {
             let (_, rel, vol_j) = solve_pair(&peers, normals, scheme, me, pair, h);
-            div += vol_j * pair.dw * rel.dot(b.mul_vec(pair.e));
+            div += vol_j * pair.dw * rel.dot(b.mul_vec(pair.unit));
         }
         2.0 * me.rho * div
     })
@@ -297,11 +308,11 @@ pub fn energy_rates<const D: usize>(
     let peers = peers(parts);
     let grad_h = GradH::of(&parts.h, &parts.omega, scheme);
     let Particles {
-        de,
+        energy_rate: de,
         normal: normals,
         acc,
         acc_prior,
-        e: energy,
+        energy,
         ..
     } = parts;
     let h = scheme.kernel.h;
@@ -324,10 +335,11 @@ pub fn energy_rates<const D: usize>(
         let mut sum = 0.0;
         if let Some(g) = &grad_h {
             for pair in pairs {
-                let (star, rel, _) = solve_pair(&peers, normals, scheme, me, pair, g.pair_h(i, pair));
+                let (star, rel, _) =
+                    solve_pair(&peers, normals, scheme, me, pair, g.pair_h(i, pair));
                 let dw_j = g.other_slope(pair);
                 let w = g.momentum_weight(i, me, &peers[pair.j as usize], pair, dw_j);
-                sum += w * star.p_star * (rel + half_kick).dot(pair.e);
+                sum += w * star.p_star * (rel + half_kick).dot(pair.unit);
                 sum += conduction(i, me, pair, 0.5 * (pair.dw + dw_j));
             }
             return sum;
@@ -335,7 +347,7 @@ pub fn energy_rates<const D: usize>(
         let mut heat = 0.0;
         for pair in pairs {
             let (star, rel, vol_j) = solve_pair(&peers, normals, scheme, me, pair, h);
-            sum += vol_j * star.p_star * pair.dw * (rel + half_kick).dot(pair.e);
+            sum += vol_j * star.p_star * pair.dw * (rel + half_kick).dot(pair.unit);
             heat += conduction(i, me, pair, pair.dw);
         }
         2.0 / me.rho * sum + heat

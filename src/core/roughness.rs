@@ -31,14 +31,14 @@ pub fn roughness<const D: usize>(
             }
             let w = (kernel.value(pair.r) * parts.mass[j] / parts.rho[j]) as f64;
             wsum += w;
-            psum += w * parts.p[j] as f64;
+            psum += w * parts.pressure[j] as f64;
             vsum += parts.vel[j] * w as f32;
             count += 1;
         }
         if count < min_neighbours || wsum <= 0.0 {
             continue;
         }
-        let dp = parts.p[i] as f64 - psum / wsum;
+        let dp = parts.pressure[i] as f64 - psum / wsum;
         let dv = (parts.vel[i] - vsum * (1.0 / wsum) as f32).norm() as f64;
         sp += dp * dp;
         sv += dv * dv;

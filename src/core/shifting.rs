@@ -59,7 +59,7 @@ pub fn shift_particles<const D: usize>(
                 let ratio = w / w_dx;
                 let weight = 1.0 + ANTI_CLUSTER * ratio * ratio * ratio * ratio;
                 // ∇_i W_ij = dw·e points at j: down the gradient is away from crowded neighbours.
-                gradient += pair.e * (vol * weight * pair.dw);
+                gradient += pair.unit * (vol * weight * pair.dw);
             }
             if concentration < full {
                 return Vect::ZERO;

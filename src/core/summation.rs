@@ -69,7 +69,7 @@ pub fn reinitialise_density<const D: usize>(
                 match kind[j] {
                     Kind::Fluid => sum += mass[j] * w,
                     Kind::Boundary(owner) => {
-                        let lift = wall_lift(scheme, owner, pair.e, pair.r);
+                        let lift = wall_lift(scheme, owner, pair.unit, pair.r);
                         let lift = if clamped { lift.max(0.0) } else { lift };
                         wall_weight += mass[j] / old[j] * (1.0 + lift * inv_c2) * w;
                     }

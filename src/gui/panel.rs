@@ -366,7 +366,7 @@ fn colour_bar(ui: &mut egui::Ui, field: ParticleField, range: &ColourRange) {
 
 fn params_section(ui: &mut egui::Ui, frame: &Frame, send: &mut impl FnMut(SandboxCommand)) {
     let s = &frame.scene;
-    let d = crate::scene::build::derive(s);
+    let d = crate::scene::build::derived_numbers(s);
     egui::Grid::new("params").num_columns(2).show(ui, |ui| {
         let mut mu = s.fluid.viscosity;
         ui.label("viscosity μ [Pa·s]");

@@ -83,7 +83,7 @@ pub fn encode<const D: usize>(world: &mut World) -> std::io::Result<Vec<u8>> {
             v.0.iter().for_each(|&x| put(&mut out, x));
         }
         for x in [
-            p.rho[i], p.p[i], p.c[i], p.e[i], p.mass[i], p.drho[i], p.de[i], p.h[i], p.omega[i],
+            p.rho[i], p.pressure[i], p.c[i], p.energy[i], p.mass[i], p.drho[i], p.energy_rate[i], p.h[i], p.omega[i],
         ] {
             put(&mut out, x);
         }
@@ -184,12 +184,12 @@ impl Checkpoint {
             }
             [p.pos[i], p.vel[i], p.acc[i], p.acc_prior[i]] = vects;
             p.rho[i] = f();
-            p.p[i] = f();
+            p.pressure[i] = f();
             p.c[i] = f();
-            p.e[i] = f();
+            p.energy[i] = f();
             p.mass[i] = f();
             p.drho[i] = f();
-            p.de[i] = f();
+            p.energy_rate[i] = f();
             p.h[i] = f();
             p.omega[i] = f();
             let mut m = Mat::<D>::ZERO;

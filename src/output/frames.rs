@@ -32,8 +32,8 @@ pub fn vtu<const D: usize>(p: &Particles<D>, gas: bool) -> Vec<u8> {
         kind.extend_from_slice(&k.to_le_bytes());
         id.extend_from_slice(&(p.id[i] as i32).to_le_bytes());
         f32s(&mut rho, p.rho[i]);
-        f32s(&mut pres, p.p[i]);
-        f32s(&mut ener, p.e[i]);
+        f32s(&mut pres, p.pressure[i]);
+        f32s(&mut ener, p.energy[i]);
     }
     let connectivity: Vec<u8> = (0..n as i32).flat_map(|i| i.to_le_bytes()).collect();
     let offsets: Vec<u8> = (1..=n as i32).flat_map(|i| i.to_le_bytes()).collect();
@@ -130,10 +130,10 @@ pub fn csv<const D: usize>(p: &Particles<D>, gas: bool, time: f64) -> String {
         let _ = write!(
             s,
             "{time},{kind},{},{},{},{},{},{},{},{},{}",
-            p.id[i], x[0], x[1], x[2], v[0], v[1], v[2], p.rho[i], p.p[i]
+            p.id[i], x[0], x[1], x[2], v[0], v[1], v[2], p.rho[i], p.pressure[i]
         );
         if gas {
-            let _ = write!(s, ",{}", p.e[i]);
+            let _ = write!(s, ",{}", p.energy[i]);
         }
         s.push('\n');
     }

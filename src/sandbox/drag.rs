@@ -42,7 +42,7 @@ impl SimHost {
             let clock = self.app.world().resource::<SimClock>();
             // The step about to be taken is about as long as the last one.
             let dt = clock.dt_advection.max(1e-6);
-            let vmax = build::derive(&self.scene).reference_velocity as f64;
+            let vmax = build::derived_numbers(&self.scene).reference_velocity as f64;
             let gap: Vec<f64> = (0..d).map(|i| target[i] - offset[i]).collect();
             let dist = gap.iter().map(|x| x * x).sum::<f64>().sqrt();
             // Close the gap quickly but never faster than U_ref (the time step assumes it) and

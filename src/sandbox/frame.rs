@@ -249,7 +249,7 @@ pub fn frame_of<const D: usize>(world: &mut World) -> Frame {
         pos: p.pos.iter().map(|&x| x.padded()).collect(),
         vel: p.vel.iter().map(|&v| v.padded()).collect(),
         speed: p.vel.iter().map(|v| v.norm()).collect(),
-        pressure: p.p.clone(),
+        pressure: p.pressure.clone(),
         density_deviation: p.rho.iter().map(|r| 100.0 * (r - rho0) / rho0).collect(),
         owner: p
             .kind

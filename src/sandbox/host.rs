@@ -24,7 +24,7 @@ use std::time::Instant;
 
 
 /// Counters at the previous frame, for rates over the last interval.
-pub(super) struct Mark {
+pub(super) struct CountersAtLastFrame {
     pub(super) at: Instant,
     pub(super) time: f64,
     pub(super) steps: u64,
@@ -47,7 +47,7 @@ pub struct SimHost {
     pub(super) anchor: Option<(Instant, f64)>,
     /// (solid index, target displacement) of the obstacle being dragged.
     pub(super) drag: Option<(usize, Vec<f64>)>,
-    pub(super) mark: Mark,
+    pub(super) mark: CountersAtLastFrame,
     pub(super) diagnostics: Diagnostics,
     pub(super) entities: Arc<Vec<Entity>>,
     /// Reference curves of the scene's probes, read once per scene: (probe name, label, curve).
@@ -72,7 +72,7 @@ fn build_app(scene: &SceneSpec, threads: Option<usize>) -> App {
 }
 
 /// Runs the app's start-up (entities, probes) without taking a step.
-fn start(app: &mut App, status: SimStatus) {
+fn run_startup(app: &mut App, status: SimStatus) {
     *app.world_mut().resource_mut::<SimStatus>() = SimStatus::Paused;
     app.update();
     *app.world_mut().resource_mut::<SimStatus>() = status;
@@ -82,7 +82,7 @@ impl SimHost {
     /// A host running `scene` (paused if `paused`).
     pub fn new(scene: SceneSpec, path: Option<PathBuf>, threads: Option<usize>) -> Self {
         let mut app = build_app(&scene, threads);
-        start(&mut app, SimStatus::Running);
+        run_startup(&mut app, SimStatus::Running);
         let mut host = SimHost {
             app,
             scene,
@@ -91,7 +91,7 @@ impl SimHost {
             speed: 1.0,
             anchor: None,
             drag: None,
-            mark: Mark {
+            mark: CountersAtLastFrame {
                 at: Instant::now(),
                 time: 0.0,
                 steps: 0,
@@ -266,7 +266,7 @@ impl SimHost {
             _ => SimStatus::Running,
         };
         let mut app = build_app(&scene, self.threads);
-        start(&mut app, status);
+        run_startup(&mut app, status);
         self.app = app;
         self.scene = scene;
         self.path = path;
@@ -302,7 +302,7 @@ impl SimHost {
         }
         // The solids' velocities (a drag in progress) are not part of a checkpoint.
         let velocities = solid_velocities(self.app.world(), self.scene.dimension);
-        start(&mut app, status);
+        run_startup(&mut app, status);
         for (k, v) in velocities.iter().enumerate() {
             set_solid_velocity(app.world_mut(), k, v);
         }

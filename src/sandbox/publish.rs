@@ -3,15 +3,15 @@
 //! shapes, reference curves, the inspected particle.
 
 use super::frame::Frame;
-use super::host::{Mark, SimHost};
+use super::host::{CountersAtLastFrame, SimHost};
 use crate::scene::{MotionSpec, ShapeSpec};
 use crate::sim::{SimClock, StageTimers};
 use std::time::Instant;
 
 impl SimHost {
-    pub(super) fn mark_now(&self) -> Mark {
+    pub(super) fn mark_now(&self) -> CountersAtLastFrame {
         let clock = self.app.world().resource::<SimClock>();
-        Mark {
+        CountersAtLastFrame {
             at: Instant::now(),
             time: clock.time,
             steps: clock.advection_steps,

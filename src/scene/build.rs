@@ -36,7 +36,7 @@ pub fn wall_layers(s: &SceneSpec) -> usize {
 }
 
 /// Derives h, c0 = 10·√(2gH) (unless set), U_ref and the wall thickness.
-pub fn derive(s: &SceneSpec) -> Derived {
+pub fn derived_numbers(s: &SceneSpec) -> Derived {
     let d = s.dimension;
     let dx = s.particle_spacing as f32;
     let h = (s.smoothing_ratio * s.particle_spacing) as f32;
@@ -122,7 +122,7 @@ pub fn solid_shape<const D: usize>(shape: &ShapeSpec) -> SolidShape<D> {
 
 /// The scheme constants of a scene.
 pub fn scheme<const D: usize>(s: &SceneSpec, solids: &[SolidInfo<D>]) -> Scheme<D> {
-    let dr = derive(s);
+    let dr = derived_numbers(s);
     let kernel = Kernel::new(s.kernel, D, dr.h);
     let gravity = if s.effects.contains(&Effect::Gravity) {
         vect(&s.gravity)
@@ -238,7 +238,7 @@ fn tank_axis(min: f32, max: f32, dx: f32, layers: usize, high_layers: bool) -> V
 /// Builds every particle of the scene: fluid blocks (in hydrostatic balance under gravity), tank
 /// walls (solid 0 when there is a tank) and obstacles.
 pub fn build_particles<const D: usize>(s: &SceneSpec) -> (Particles<D>, Vec<SolidInfo<D>>) {
-    let dr = derive(s);
+    let dr = derived_numbers(s);
     let dx = dr.dx;
     let rho0 = s.fluid.density as f32;
     let cell_volume = dx.powi(D as i32);

@@ -66,7 +66,7 @@ effect_plugin!(
 effect_plugin!(
     /// Internal-energy equation (ideal gases); its rate de/dt is zeroed without it.
     EnergyEquationPlugin,
-    clears: |st| st.particles.de.iter_mut().for_each(|d| *d = 0.0)
+    clears: |st| st.particles.energy_rate.iter_mut().for_each(|d| *d = 0.0)
 );
 effect_plugin!(
     /// Particle shifting toward uniform spacing, once per advection step after the sub-steps.

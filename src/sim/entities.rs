@@ -108,7 +108,7 @@ pub fn spawn_entities<const D: usize>(world: &mut World) {
                         position: p.pos[i].padded(),
                         velocity: p.vel[i].padded(),
                         density: p.rho[i],
-                        pressure: p.p[i],
+                        pressure: p.pressure[i],
                     },
                 )
             })
@@ -223,7 +223,7 @@ pub fn write_back_particles<const D: usize>(
             position: p.pos[k].padded(),
             velocity: p.vel[k].padded(),
             density: p.rho[k],
-            pressure: p.p[k],
+            pressure: p.pressure[k],
         };
     });
     timers.add(Stage::Sync, t0);

@@ -70,7 +70,7 @@ fn for_fluid_near<const D: usize>(
 pub fn pressure_at<const D: usize>(st: &SphState<D>, x: Vect<D>) -> f64 {
     let (mut num, mut den) = (0.0f64, 0.0f64);
     for_fluid_near(&st.particles, &st.grid, &st.scheme, x, |j, w| {
-        num += (w * st.particles.p[j]) as f64;
+        num += (w * st.particles.pressure[j]) as f64;
         den += w as f64;
     });
     // Below a tenth of a full support the point is effectively dry.
@@ -171,7 +171,7 @@ pub fn energy<const D: usize>(parts: &Particles<D>, scheme: &Scheme<D>) -> [f64;
             let m = parts.mass[i] as f64;
             k += 0.5 * m * parts.vel[i].norm_squared() as f64;
             u -= m * scheme.gravity.dot(parts.pos[i]) as f64;
-            e += m * parts.e[i] as f64;
+            e += m * parts.energy[i] as f64;
         }
     }
     [k, u, e]

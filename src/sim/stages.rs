@@ -8,7 +8,7 @@ use crate::core::integrate;
 use crate::core::rates::{continuity_rates, momentum_rates};
 use crate::core::vector::Vect;
 use crate::scene::SceneSpec;
-use crate::scene::build::{build_particles, derive, scheme};
+use crate::scene::build::{build_particles, derived_numbers, scheme};
 use bevy::prelude::*;
 use std::time::{Duration, Instant};
 
@@ -27,7 +27,7 @@ pub fn new_state<const D: usize>(scene: &SceneSpec) -> SphState<D> {
         solid_offsets: vec![Vect::ZERO; solids.len()],
         solids,
         slot_of_id: (0..n as u32).collect(),
-        dx: derive(scene).dx,
+        dx: derived_numbers(scene).dx,
         initial_energy: None,
     };
     rebuild_lists(&mut st);
@@ -244,16 +244,16 @@ pub fn guard<const D: usize>(
             && (!p.pos[i].is_finite()
                 || !p.vel[i].is_finite()
                 || !p.rho[i].is_finite()
-                || !p.p[i].is_finite()
+                || !p.pressure[i].is_finite()
                 || p.rho[i] <= 0.0
-                || (gas && p.p[i] < 0.0)
+                || (gas && p.pressure[i] < 0.0)
                 || (!gas && ((p.rho[i] - rho0) / rho0).abs() > bound))
     });
     if let Some(i) = bad {
         *status = SimStatus::Failed(format!(
             "guard tripped after advection step {} (t = {:.6} s, stage integrate): particle id {} at {:?} has \
              density {} (ρ0 = {rho0}, runaway bound {bound:.3} relative), pressure {}, velocity {:?}",
-            clock.advection_steps, clock.time, p.id[i], p.pos[i].0, p.rho[i], p.p[i], p.vel[i].0
+            clock.advection_steps, clock.time, p.id[i], p.pos[i].0, p.rho[i], p.pressure[i], p.vel[i].0
         ));
     }
     timers.add(Stage::Diagnostics, t0);

@@ -190,7 +190,7 @@ pub fn state_hash<const D: usize>(st: &SphState<D>) -> u64 {
             .0
             .iter()
             .chain(p.vel[i].0.iter())
-            .chain([p.rho[i], p.p[i]].iter())
+            .chain([p.rho[i], p.pressure[i]].iter())
         {
             v.to_bits().hash(&mut h);
         }

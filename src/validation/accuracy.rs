@@ -241,19 +241,10 @@ fn page(
     for c in results {
         let _ = writeln!(
             md,
-            "\n### {}\n\n{}. Reference: {}.\n\n![{}](accuracy/validation/{}.png)\n\n| metric | value | tolerance | result |\n|---|---|---|---|",
+            "\n### {}\n\n{}. Reference: {}.\n\n![{}](accuracy/validation/{}.png)\n",
             c.id, c.title, c.reference, c.id, c.id
         );
-        for m in &c.metrics {
-            let _ = writeln!(
-                md,
-                "| {} | {:.4} | {} | {} |",
-                m.name,
-                m.value,
-                m.tolerance_text(),
-                if m.pass() { "pass" } else { "**FAIL**" }
-            );
-        }
+        super::report::metric_table(&mut md, &c.metrics, false);
     }
     let _ = writeln!(
         md,

@@ -57,20 +57,45 @@ pub fn write(dir: &Path, cases: &[CaseResult], quick: bool) -> Result<(), String
 pub fn case_section(md: &mut String, c: &CaseResult, heading: &str, image_dir: &str) {
     let _ = writeln!(
         md,
-        "\n{heading} {}\n\n{}\n\nReference: {}\n\n![{}]({image_dir}{}.png)\n\n| metric | value | tolerance | result | reason |\n|---|---|---|---|---|",
+        "\n{heading} {}\n\n{}\n\nReference: {}\n\n![{}]({image_dir}{}.png)\n",
         c.id, c.title, c.reference, c.id, c.id
     );
-    for m in &c.metrics {
-        let _ = writeln!(
-            md,
-            "| {} | {:.4} {} | {} {} | {} | {} |",
-            m.name,
-            m.value,
-            m.unit,
-            m.tolerance_text(),
-            m.unit,
-            if m.pass() { "pass" } else { "**FAIL**" },
-            m.reason
-        );
+    metric_table(md, &c.metrics, true);
+}
+
+/// The table of `metrics`: value, tolerance and result, and with `reasons` their units and the
+/// tolerance's reason (the report's form; the accuracy page links there for them).
+pub fn metric_table(md: &mut String, metrics: &[super::Metric], reasons: bool) {
+    let _ = writeln!(
+        md,
+        "{}",
+        if reasons {
+            "| metric | value | tolerance | result | reason |\n|---|---|---|---|---|"
+        } else {
+            "| metric | value | tolerance | result |\n|---|---|---|---|"
+        }
+    );
+    for m in metrics {
+        let result = if m.pass() { "pass" } else { "**FAIL**" };
+        let _ = if reasons {
+            writeln!(
+                md,
+                "| {} | {:.4} {} | {} {} | {result} | {} |",
+                m.name,
+                m.value,
+                m.unit,
+                m.tolerance_text(),
+                m.unit,
+                m.reason
+            )
+        } else {
+            writeln!(
+                md,
+                "| {} | {:.4} | {} | {result} |",
+                m.name,
+                m.value,
+                m.tolerance_text()
+            )
+        };
     }
 }

@@ -29,7 +29,7 @@ pub(super) fn lobovsky(setup: &Setup) -> Result<CaseResult, String> {
         &[format!("particle_spacing={dx}")],
     )?;
     let dx = s.particle_spacing;
-    let c0 = crate::scene::build::derive(&s).c0 as f64;
+    let c0 = crate::scene::build::derived_numbers(&s).c0 as f64;
     // The peer's pressure points sit 1.5 h inside the wall face (where DualSPHysics's own
     // examples put them); sample there too, beside the face, to compare like with like.
     let inside = 1.5 * s.smoothing_ratio * dx;

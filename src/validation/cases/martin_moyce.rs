@@ -24,7 +24,7 @@ const GATE_SPEED: f64 = 2.0;
 /// than the column, lifted at `GATE_SPEED`·√(g·a) from t = 0: what a finite-time gate does to
 /// the front.
 fn with_lifting_gate(mut s: SceneSpec, a: f64) -> SceneSpec {
-    let thickness = crate::scene::build::derive(&s).wall_layers as f64 * s.particle_spacing;
+    let thickness = crate::scene::build::derived_numbers(&s).wall_layers as f64 * s.particle_spacing;
     if !s.effects.contains(&Effect::ObstacleMotion) {
         s.effects.push(Effect::ObstacleMotion);
     }

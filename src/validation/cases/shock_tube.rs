@@ -91,7 +91,7 @@ impl ShockTube {
                     p.pos[i][0] as f64,
                     p.rho[i] as f64,
                     p.vel[i][0] as f64,
-                    p.p[i] as f64,
+                    p.pressure[i] as f64,
                 ]
             })
             .collect();
