@@ -4,7 +4,8 @@
 //! - [`geometry`]: solid shapes.
 //! - [`draw`]: particle pictures (projection, colour map, splats) for the window and `sluice render`.
 //! - [`scene`]: the RON scene format.
-//! - [`sim`]: the bevy ECS layer (`SphPlugin`, effects, entities, probes).
+//! - [`sim`]: the bevy ECS layer (`SphCorePlugin<D>`, its sets, effects, entities, probes).
+//! - [`session`]: the boundary front ends use (`SphPlugin`, `headless_app`, `SimHandle`).
 
 pub mod cli;
 pub mod core;

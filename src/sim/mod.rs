@@ -1,5 +1,6 @@
-//! The ECS layer: `SphPlugin` and its system sets, effect plugins, entities, probes, and the
-//! headless app builder. It owns scheduling and moves data in and out of [`crate::core`].
+//! The ECS layer: `SphCorePlugin<D>` and its system sets, effect plugins, entities, probes, and
+//! the headless run loop. It owns scheduling and moves data in and out of [`crate::core`];
+//! front ends reach it through [`crate::session`].
 
 pub mod app;
 pub mod effects;

@@ -1,5 +1,6 @@
-//! `SphPlugin`: the ordered system sets of one advection step in `FixedUpdate`, the acoustic
-//! sub-step schedule run inside it, and one plugin per optional effect.
+//! `SphCorePlugin<D>` (installed by `session::SphPlugin`): the ordered system sets of one
+//! advection step in `FixedUpdate`, the acoustic sub-step schedule run inside it, and one plugin
+//! per optional effect.
 //!
 //! Each `FixedUpdate` run is one advection step:
 //! 1. [`SphSystems::Prepare`] — solid entities' velocities into the core (and onto their
