@@ -27,6 +27,10 @@ pub struct Pair<const D: usize> {
 #[derive(Clone, Debug)]
 pub struct CellGrid<const D: usize> {
     pub origin: Vect<D>,
+    /// Cells between `origin` and the first cell of this grid, per axis: zero for a grid built
+    /// around its particles; for an anchored grid the same lattice of cells is shared by every
+    /// subset of the particles (see [`CellGrid::build_anchored`]).
+    pub first: [f32; D],
     pub cell_size: f32,
     pub dims: [usize; D],
     /// `cell_start[c]..cell_start[c+1]` are the particles of cell `c`.
@@ -39,6 +43,7 @@ impl<const D: usize> Default for CellGrid<D> {
     fn default() -> Self {
         Self {
             origin: Vect::ZERO,
+            first: [0.0; D],
             cell_size: 1.0,
             dims: [1; D],
             cell_start: vec![0, 0],
@@ -52,7 +57,7 @@ impl<const D: usize> CellGrid<D> {
     fn coords(&self, p: Vect<D>) -> [usize; D] {
         let mut c = [0usize; D];
         for k in 0..D {
-            let x = ((p[k] - self.origin[k]) / self.cell_size).floor();
+            let x = ((p[k] - self.origin[k]) / self.cell_size).floor() - self.first[k];
             c[k] = (x.max(0.0) as usize).min(self.dims[k] - 1);
         }
         c
@@ -75,6 +80,36 @@ impl<const D: usize> CellGrid<D> {
         cell_size: f32,
         periodic: Option<&PeriodicBox<D>>,
     ) -> (Self, Vec<u32>) {
+        Self::build_on(pos, cell_size, periodic, None)
+    }
+
+    /// Bins `pos` into the cells of a lattice anchored at `anchor` (cell k spans
+    /// anchor + [k, k+1)·cell_size along each axis, whatever the particles), with the particles
+    /// of each cell in order of `ids`. Each particle's candidate neighbours then come in the same
+    /// order in any subset that holds its whole support — the order a pair sum takes, so sums
+    /// over such a subset equal the full set's bit for bit (the property a domain split across
+    /// processes needs).
+    pub fn build_anchored(
+        pos: &[Vect<D>],
+        ids: &[u32],
+        cell_size: f32,
+        periodic: Option<&PeriodicBox<D>>,
+        anchor: Vect<D>,
+    ) -> (Self, Vec<u32>) {
+        let (grid, mut order) = Self::build_on(pos, cell_size, periodic, Some(anchor));
+        for c in 0..grid.cell_start.len() - 1 {
+            let (a, b) = (grid.cell_start[c] as usize, grid.cell_start[c + 1] as usize);
+            order[a..b].sort_unstable_by_key(|&k| ids[k as usize]);
+        }
+        (grid, order)
+    }
+
+    fn build_on(
+        pos: &[Vect<D>],
+        cell_size: f32,
+        periodic: Option<&PeriodicBox<D>>,
+        anchor: Option<Vect<D>>,
+    ) -> (Self, Vec<u32>) {
         let (mut lo, mut hi) = (Vect::splat(f32::MAX), Vect::splat(f32::MIN));
         for &p in pos {
             lo = lo.min_by_component(p);
@@ -85,12 +120,30 @@ impl<const D: usize> CellGrid<D> {
             hi = Vect::ZERO;
         }
         let mut dims = [1usize; D];
-        for k in 0..D {
-            dims[k] = (((hi[k] - lo[k]) / cell_size).floor() as usize + 1).max(1);
-        }
+        let mut first = [0.0f32; D];
+        let origin = match anchor {
+            // The same arithmetic as `coords`, so that the extreme particles land in the end
+            // cells; cells before the first particle are not stored.
+            Some(a) => {
+                for k in 0..D {
+                    first[k] = ((lo[k] - a[k]) / cell_size).floor();
+                    let last = ((hi[k] - a[k]) / cell_size).floor();
+                    dims[k] = ((last - first[k]) as usize + 1).max(1);
+                }
+                a
+            }
+            None => {
+                for k in 0..D {
+                    dims[k] = (((hi[k] - lo[k]) / cell_size).floor() as usize + 1).max(1);
+                }
+                lo
+            }
+        };
+        let mut lo = origin;
         if let Some(b) = periodic {
             for k in (0..D).filter(|&k| b.wraps[k]) {
                 lo[k] = b.lo[k];
+                first[k] = 0.0;
                 dims[k] = (b.len[k] / cell_size).floor() as usize;
                 assert!(
                     dims[k] >= 3,
@@ -100,6 +153,7 @@ impl<const D: usize> CellGrid<D> {
         }
         let mut grid = Self {
             origin: lo,
+            first,
             cell_size,
             dims,
             cell_start: Vec::new(),
@@ -227,6 +281,24 @@ pub fn sort_by_cell<const D: usize>(
         particles.pos.par_iter_mut().for_each(|x| *x = b.wrap(*x));
     }
     let (grid, order) = CellGrid::build(&particles.pos, cell_size, periodic);
+    particles.permute(&order);
+    grid
+}
+
+/// As [`sort_by_cell`] on the cell lattice anchored at `anchor`, each cell in id order
+/// ([`CellGrid::build_anchored`]): lists built from it are the same, particle by particle and
+/// pair by pair, in any subset of the particles that holds each listed particle's support.
+pub fn sort_by_cell_anchored<const D: usize>(
+    particles: &mut Particles<D>,
+    cell_size: f32,
+    periodic: Option<&PeriodicBox<D>>,
+    anchor: Vect<D>,
+) -> CellGrid<D> {
+    if let Some(b) = periodic {
+        particles.pos.par_iter_mut().for_each(|x| *x = b.wrap(*x));
+    }
+    let (grid, order) =
+        CellGrid::build_anchored(&particles.pos, &particles.id, cell_size, periodic, anchor);
     particles.permute(&order);
     grid
 }
@@ -393,6 +465,81 @@ mod tests {
             .map(|&x| grid.linear(&grid.coords(x)))
             .collect();
         assert!(cells.windows(2).all(|w| w[0] <= w[1]));
+    }
+
+    /// The property a domain split needs: on an anchored grid, a particle's list — neighbour ids
+    /// in order, r, dW and the unit vector, bit for bit — is the same in the full set and in a
+    /// subset that holds its support, whatever order either was stored in. Checked broken once:
+    /// with `sort_by_cell` (lattice from each set's own bounding box, cells in storage order)
+    /// the lists differ.
+    fn anchored_subset_lists<const D: usize>() {
+        let kernel = Kernel::new(KernelKind::CubicSpline, D, if D == 3 { 0.06 } else { 0.04 });
+        let support = kernel.support();
+        let mut seed = 7u64 + D as u64;
+        let points: Vec<Vect<D>> = (0..900)
+            .map(|_| {
+                let mut x = Vect::<D>::ZERO;
+                for k in 0..D {
+                    x[k] = lcg(&mut seed);
+                }
+                x
+            })
+            .collect();
+        // Stored in a shuffled order; ids are the points' indices.
+        let set = |keep: &dyn Fn(Vect<D>) -> bool, seed: &mut u64| {
+            let mut idx: Vec<usize> = (0..points.len()).filter(|&n| keep(points[n])).collect();
+            for k in (1..idx.len()).rev() {
+                let j = (lcg(seed) * (k + 1) as f32) as usize % (k + 1);
+                idx.swap(k, j);
+            }
+            let mut p = Particles::<D>::default();
+            for &n in &idx {
+                p.push(Kind::Fluid, points[n], Vect::ZERO, 1.0, 0.0, 1.0, 0.0, 1.0);
+                *p.id.last_mut().unwrap() = n as u32;
+            }
+            let grid = sort_by_cell_anchored(&mut p, support, None, Vect::splat(-0.37));
+            let mut list = NeighbourList::default();
+            build_neighbours(&p, &grid, &kernel, false, &mut list);
+            let lists: std::collections::BTreeMap<u32, Vec<(u32, u32, u32, Vec<u32>)>> = (0..p
+                .len())
+                .map(|i| {
+                    let pairs = list
+                        .of(i)
+                        .iter()
+                        .map(|q| {
+                            (
+                                p.id[q.j as usize],
+                                q.r.to_bits(),
+                                q.dw.to_bits(),
+                                q.unit.0.iter().map(|u| u.to_bits()).collect(),
+                            )
+                        })
+                        .collect();
+                    (p.id[i], pairs)
+                })
+                .collect();
+            lists
+        };
+        let full = set(&|_| true, &mut seed);
+        let inside = |x: Vect<D>| (0.4..0.7).contains(&x[0]);
+        let part = set(
+            &|x: Vect<D>| (0.4 - support..0.7 + support).contains(&x[0]),
+            &mut seed,
+        );
+        let mut checked = 0;
+        for (id, pairs) in &part {
+            if inside(points[*id as usize]) {
+                assert_eq!(pairs, &full[id], "{D}D particle {id}");
+                checked += pairs.len();
+            }
+        }
+        assert!(checked > 1000, "{checked} pairs compared");
+    }
+
+    #[test]
+    fn anchored_lists_do_not_depend_on_the_subset() {
+        anchored_subset_lists::<2>();
+        anchored_subset_lists::<3>();
     }
 
     #[test]

@@ -2,6 +2,7 @@
 //! integrator, as plain functions over contiguous arrays. Nothing here knows about bevy.
 
 pub mod correction;
+pub mod decompose;
 pub mod eos;
 pub mod grid;
 pub mod integrate;
