@@ -4,6 +4,9 @@
 //! Particles are reordered into cell order, so each row of neighbouring cells is one contiguous
 //! index range and pair loops walk memory forward. Lists are built once per advection step and hold
 //! the pair geometry (distance, unit vector, kernel slope), which the acoustic sub-steps reuse.
+//! Over 450 lines: the cells and the lists share one candidate scan (its order is the pair sums'
+//! order), and a third of the file is the tests that pin it (brute force, periodic seams, the
+//! same lists in any subset of an anchored lattice).
 
 use super::kernel::Kernel;
 use super::particles::Particles;
