@@ -4,8 +4,12 @@
 //! the core arrays at that step (the mirror is current, not a step late). Particle states are
 //! written at the cadence a reader asks for: with `every = 3` the probe samples steps 3, 6, 9…;
 //! with no `ParticleMirror` nothing is written (a fluid particle's state stays as spawned while
-//! the core's moves). Solid entities are the authority for their velocity: writing an obstacle's
-//! `SolidPose.velocity` moves its boundary particles in the core.
+//! the core's moves). Solid entities are the authority for their velocity and place: writing an
+//! obstacle's `SolidPose.velocity` moves its boundary particles in the core; writing its
+//! `SolidPose.offset` places them there before the next step's binning (each shifted by exactly
+//! the written difference, the core's offset equal to the entity's), and the step after, with
+//! nothing written, leaves them where the core's own motion takes them (here: at rest).
+//! Broken once: `solids_into_core` without its shifting loop → "boundary particle … moved by".
 //! Broken once: `write_back_particles` without its `run_if(particle_mirror_due)` → the
 //! no-mirror run's state moved ("written with no reader").
 
@@ -16,9 +20,9 @@ mod custom_probe;
 
 use bevy::prelude::*;
 use custom_probe::{SurgeFront, add_surge_front_probe};
+use sluice::session::headless_app;
 use sluice::sim::entities::{Particle, ParticleEntities, ParticleState, Solid, SolidPose};
 use sluice::sim::{SimClock, SphState};
-use sluice::session::headless_app;
 
 fn dam_break() -> sluice::scene::SceneSpec {
     common::scene("dam_break_2d.ron", &["particle_spacing=0.04"])
@@ -134,4 +138,59 @@ fn a_solid_moves_at_the_velocity_its_entity_holds() {
         .1
         .offset;
     assert!(offset[0] > 0.0, "the pose follows: {offset:?}");
+}
+
+#[test]
+fn writing_a_solids_offset_places_it() {
+    let scene = common::scene(
+        "dam_break_obstacle_2d.ron",
+        &[
+            "particle_spacing=0.02",
+            r#"effects=["Gravity","ObstacleMotion"]"#,
+        ],
+    );
+    let mut app = headless_app(scene, None);
+    sluice::sim::app::ready(&mut app);
+    app.update();
+    let k = 1u16;
+    let owned_positions = |app: &App| -> Vec<[f32; 2]> {
+        let st = app.world().resource::<SphState<2>>();
+        let p = &st.particles;
+        let mut by_id: Vec<(u32, [f32; 2])> = (0..p.len())
+            .filter(|&i| p.kind[i] == sluice::core::particles::Kind::Boundary(k))
+            .map(|i| (p.id[i], p.pos[i].0))
+            .collect();
+        by_id.sort_by_key(|x| x.0);
+        by_id.into_iter().map(|x| x.1).collect()
+    };
+    let before = owned_positions(&app);
+    assert!(!before.is_empty());
+    // Up by 0.04 m: two spacings, far enough to be unmistakable, inside the tank.
+    let shift = [0.0f32, 0.04];
+    {
+        let world = app.world_mut();
+        let mut q = world.query::<(&Solid, &mut SolidPose)>();
+        let (_, mut pose) = q.iter_mut(world).find(|(s, _)| s.index == k).unwrap();
+        pose.offset = [shift[0], shift[1], 0.0];
+    }
+    app.update();
+    let after = owned_positions(&app);
+    for (a, b) in after.iter().zip(&before) {
+        let moved = [a[0] - b[0], a[1] - b[1]];
+        assert!(
+            a[0] == b[0] + shift[0] && a[1] == b[1] + shift[1],
+            "boundary particle at {b:?} moved by {moved:?}, not {shift:?}"
+        );
+    }
+    let st = app.world().resource::<SphState<2>>();
+    assert_eq!(
+        st.solid_offsets[k as usize].0, shift,
+        "the core's offset is the entity's"
+    );
+    app.update();
+    assert_eq!(
+        owned_positions(&app),
+        after,
+        "nothing written: the solid stays (at rest)"
+    );
 }

@@ -164,9 +164,8 @@ pub fn update_pressure<const D: usize>(parts: &mut Particles<D>, scheme: &Scheme
 /// wall), a real one ventilates (air from the free surface reaches it: gauge pressure 0) or
 /// cavitates (vapour pressure; Brennen 1995, *Cavitation and Bubble Dynamics*, ch. 1: water in
 /// practice holds no tension below it). The density is held too: a particle at the floor
-/// pressure has nothing pulling it back, and its continuity density kept falling as it drifted
-/// off (0.7ρ0 at the column corner of bench/dambreak_val2d.ron after 0.18 s with p floored
-/// alone); the volume it would have gained is the air's, not the water's. Mass is the
+/// pressure has nothing pulling it back, and with p floored alone its continuity density keeps
+/// falling as it drifts off (docs/decisions.md); the volume it would gain is the air's. Mass is the
 /// particles' and unaffected. Returns how many particles were floored.
 pub fn floor_pressure<const D: usize>(parts: &mut Particles<D>, eos: &Eos, floor: f32) -> u64 {
     let rho_floor = eos.density_for_pressure(floor);

@@ -76,11 +76,10 @@ fn solve_pair<const D: usize>(
     let wall = other.owner != FLUID;
     // The fluid side of a wall pair enters with its own pressure, tension included: a wall is the
     // mirror image of the fluid, and a mirror image of liquid in tension pulls. Entering with
-    // p_i⁺ (walls never pull) kept thin layers in tension off the faces (the put-back net's rate
-    // in an H/dx = 10 dam break fell from 3.9e-4 to 0) but made the wall a one-sided force: the
-    // classic scheme, which has no Riemann dissipation to absorb it, gained 29 % energy in the
-    // same case. Where a scene wants no tension it names `PressureFloor`, which removes it on
-    // both sides.
+    // p_i⁺ (walls never pull) keeps thin layers off the faces but makes the wall a one-sided
+    // force that the classic scheme, with no Riemann dissipation, turns into energy
+    // (docs/decisions.md). Where a scene wants no tension it names `PressureFloor`, which
+    // removes it on both sides.
     // `head`: the static part of p_L − p_R, which `PressureJump::Dynamic` leaves out of u*.
     // Between fluid particles it is the hydrostatic −ρ̄ g·e r; a wall's mirrored state is built
     // from i's own, so its whole difference p_L − p_w is static and no pressure-driven flux
@@ -103,8 +102,8 @@ fn solve_pair<const D: usize>(
         // Mirror the velocity relative to the wall across the wall's face: v_w = v_i − 2((v_i −
         // u_w)·n)n. Only the normal part reverses; mirroring the tangential part too (v_w =
         // 2u_w − v_i) would give every diagonal wall pair a velocity jump from flow *along* the
-        // wall, and the dissipation of that jump is a drag that slowed a dam break's front by
-        // 10 % at H/dx = 40. No-slip stays with the viscous term (src/core/viscosity.rs).
+        // wall, and the dissipation of that jump is a drag on the front (docs/decisions.md).
+        // No-slip stays with the viscous term (src/core/viscosity.rs).
         let n = normals[pair.j as usize];
         let v_w = if n == Vect::ZERO {
             other.vel * 2.0 - me.vel
@@ -296,8 +295,7 @@ pub fn continuity_rates<const D: usize>(
 /// velocity: the kick changes ½ m v² by exactly m v̄·a dt, so with v̄ here the internal energy
 /// takes what the kinetic energy gives, including the O(a² dt²) part that the start-of-step
 /// velocity leaves out (Caramana et al. 1998, J. Comput. Phys. 146, 227, "compatible" energy).
-/// With v_i instead, Sod and Toro's test 1 gained 0.1 % of their total energy by t = 0.2, all of
-/// it heat behind the shock, where the post-shock density then read 1 % low at every dx.
+/// With v_i instead, the shock tubes gain energy as heat behind the shock (docs/decisions.md).
 /// Must run after every acceleration of the sub-step is known and before the kick.
 pub fn energy_rates<const D: usize>(
     parts: &mut Particles<D>,

@@ -43,17 +43,15 @@ impl Default for Dissipation {
 pub enum WallPressure {
     /// p_w = p_i⁺ + ρ_i·max(0, (g − a_w)·(r_w − r_i)) (Zhang et al. 2017, SPHinXsys), with
     /// p_i⁺ = max(p_i, 0); the fluid side keeps p_i (see `core::rates`). Beside a vertical wall
-    /// the wall particles above i get p_i, which pushes still water down along it: a 3D tank at
-    /// rest read +8.9 % at mid-depth after 1 s (scenes/hydrostatic_3d.ron, dx = 0.02 m), so the
+    /// the wall particles above i get p_i, which pushes still water down along it, so the
     /// still-water scenes name `Extrapolated`. It stays the default because the SPHERIC box
     /// dam break without density reinitialisation needs it: with `Extrapolated` a particle
-    /// running along the floor into the box's side was crushed to ρ = 1.35ρ0 at t = 0.77 s and
-    /// the guard stopped the run (cause not isolated; issue 13's note).
+    /// running along the floor into the box's side is crushed and the guard stops the run
+    /// (docs/decisions.md has both runs; the cause is not isolated).
     #[default]
     Clamped,
     /// p_w = max(0, p_i + ρ_i·(g − a_w)·(r_w − r_i)): the hydrostatic extrapolation in every
-    /// direction, floored at zero; exact for water at rest beside vertical walls (+1.1 % in the
-    /// tank above, with the `Dynamic` pressure jump).
+    /// direction, floored at zero; exact for water at rest beside vertical walls.
     Extrapolated,
 }
 
@@ -62,13 +60,13 @@ pub enum WallPressure {
 pub enum PressureJump {
     /// The whole difference p_L − p_R (the seed's eq. 14 as printed). Under gravity that includes
     /// the hydrostatic head, so water at rest has u* ≠ 0 and the continuity equation diffuses its
-    /// density: near a free surface the one-sided stencil turns that into a source, and a 3D tank
-    /// at rest gained 14 % pressure at mid-depth in 5 s (scenes/hydrostatic_3d.ron).
+    /// density: near a free surface the one-sided stencil turns that into a source, and a tank at
+    /// rest gains pressure without end (docs/decisions.md).
     Total,
     /// p_L − p_R less its hydrostatic part −ρ̄(g − a_w)·e r: only the dynamic pressure diffuses,
     /// the correction Fourtakas et al. (2019, Comput. Fluids 190) make to density diffusion for
     /// the same reason. Water at rest then has u* = 0 exactly; nothing changes without gravity.
-    /// The default: the same tank then holds +1.1 % to +1.3 % from 0.5 s to 5 s.
+    /// The default.
     #[default]
     Dynamic,
 }
@@ -228,7 +226,12 @@ mod tests {
             impedance,
             ..Default::default()
         };
-        let side = |(rho, c)| SideState { rho, p: 0.0, c, u: 0.0 };
+        let side = |(rho, c)| SideState {
+            rho,
+            p: 0.0,
+            c,
+            u: 0.0,
+        };
         o.impedance(&side(l), &side(r)) as f64
     }
 

@@ -2,7 +2,8 @@
 //! middle drag pan, left drag moves an obstacle (or orbits a 3D view), left click inspects a
 //! particle. Nothing here runs while the pointer or keyboard belongs to the panel.
 
-use super::view::{SimCamera, ViewSettings, outline, projector_for};
+use super::outlines::outline;
+use super::view::{SimCamera, ViewSettings, projector_for};
 use crate::sandbox::{SandboxCommand, SimView};
 use crate::scene::validate::shape_signed_distance;
 use bevy::input::mouse::{AccumulatedMouseMotion, MouseWheel};
@@ -29,14 +30,13 @@ pub struct InputPlugin;
 
 impl Plugin for InputPlugin {
     fn build(&self, app: &mut App) {
-        app.init_resource::<LeftDrag>()
-            .add_systems(
-                Update,
-                (
-                    keyboard.run_if(not(egui_wants_any_keyboard_input)),
-                    mouse.run_if(not(egui_wants_any_pointer_input)),
-                ),
-            );
+        app.init_resource::<LeftDrag>().add_systems(
+            Update,
+            (
+                keyboard.run_if(not(egui_wants_any_keyboard_input)),
+                mouse.run_if(not(egui_wants_any_pointer_input)),
+            ),
+        );
     }
 }
 

@@ -5,6 +5,7 @@
 pub mod capture;
 pub mod input;
 pub mod layout;
+pub mod outlines;
 pub mod panel;
 pub mod view;
 
@@ -81,13 +82,9 @@ pub fn run_window(opts: WindowOptions) -> i32 {
         .max(1);
     // One budget: the renderer keeps one core, the solver's rayon pool takes the rest
     // (at least one thread), at a lower priority, so drawing and the panel come first. With the
-    // pool on every core the solver's fork-join loops waited on threads the renderer had
-    // preempted (a nice-15 thread next to nice-0 ones gets a few per cent of a core): the window
-    // kept 17 % of headless throughput in 2D; with one solver thread fewer it keeps all of what
-    // that pool can do.
+    // pool on every core its fork-join loops wait on threads the renderer has preempted; the
+    // runs that settled this are in docs/decisions.md, "The window".
     let solver = budget.saturating_sub(1).max(1);
-    // (Confining the renderer to the core the solver leaves — bevy's task pools and llvmpipe's
-    // LP_NUM_THREADS at 1 — was tried: 27.7 fps instead of 31 and no gain for the solver.)
     let sim_threads = Some(solver);
     let pool = std::sync::Arc::new(
         rayon::ThreadPoolBuilder::new()
@@ -118,9 +115,8 @@ pub fn run_window(opts: WindowOptions) -> i32 {
     };
     let mut app = App::new();
     // A frame every 36 ms (or at once on input), not as fast as it can: the render thread idles
-    // between frames and the solver gets that share of the cores. Continuous updates drew ~37 fps
-    // and, with the rest controller holding frames under 28 ms, left the solver 4 % of its
-    // headless throughput at the window's resolution.
+    // between frames and the solver gets that share of the cores (continuous updates starved
+    // it; docs/decisions.md).
     let every = crate::sandbox::link::FRAME_INTERVAL_WINDOW;
     app.insert_resource(bevy::winit::WinitSettings {
         focused_mode: bevy::winit::UpdateMode::reactive(every),
@@ -150,7 +146,12 @@ pub fn run_window(opts: WindowOptions) -> i32 {
         thread_setup: Some(lower_priority),
         pool: Some(pool),
     })
-    .add_plugins((view::ViewPlugin, input::InputPlugin, panel::PanelPlugin));
+    .add_plugins((
+        view::ViewPlugin,
+        outlines::OutlinePlugin,
+        input::InputPlugin,
+        panel::PanelPlugin,
+    ));
     if let Some(frames) = opts.frames {
         app.add_plugins(capture::CapturePlugin {
             frames,

@@ -42,7 +42,6 @@ impl Default for PanelState {
     }
 }
 
-
 pub struct PanelPlugin;
 
 impl Plugin for PanelPlugin {
@@ -90,11 +89,10 @@ fn panel(
     let mut send = |c: SandboxCommand| {
         out.write(c);
     };
-    // Unfilled panels: the window's clear colour is their background. With a software
-    // rasteriser every filled pixel costs, and two window-high fills were ~10 ms a frame here.
-    // Edited on a copy: handing egui `&mut` to the resource would mark it changed every frame,
-    // and a changed `ViewSettings` makes the particle image redraw and re-upload (in 3D that
-    // was ~5 ms a frame).
+    // Unfilled panels: the window's clear colour is their background (with a software
+    // rasteriser every filled pixel costs). Edited on a copy: handing egui `&mut` to the
+    // resource would mark it changed every frame, and a changed `ViewSettings` makes the particle
+    // image redraw and re-upload (docs/decisions.md has the frame times).
     let mut edited = settings.clone();
     let frame_style =
         egui::Frame::side_top_panel(&ctx.global_style()).fill(egui::Color32::TRANSPARENT);
@@ -612,7 +610,11 @@ fn plots(ui: &mut egui::Ui, frame: &Frame) {
                     ui.horizontal(|ui| {
                         ui.label(caption.title);
                         for (label, reference) in caption.legend {
-                            let colour = if reference { REFERENCE_COLOUR } else { SLUICE_COLOUR };
+                            let colour = if reference {
+                                REFERENCE_COLOUR
+                            } else {
+                                SLUICE_COLOUR
+                            };
                             // Coloured text, no symbol: egui's default font has no "●".
                             ui.colored_label(colour, label);
                         }

@@ -1,15 +1,14 @@
-//! Drawing the simulation: particles are splatted on the CPU into one image the size of their
-//! bounding box in the view area (a z-buffered point sprite per particle, redrawn only when a new
-//! frame arrives or the view moves) shown as a single sprite, so the renderer draws one textured quad whatever the particle count —
-//! with a software rasteriser, a 100k-vertex mesh cost 1.6 ms per thousand particles a frame.
-//! Walls and obstacles are outlines. 3D scenes are projected through an orbit view (with an optional
-//! clipping plane), so the window needs only the 2D renderer.
-//! Over 450 lines: the bevy side of drawing (camera, the splat image's upload, outlines, view
-//! settings) shares one set of view resources; the rasteriser itself lives in `src/draw/`.
+//! The particle view: the camera fitted to the tank, and the particles splatted on the CPU into
+//! one image the size of their bounding box in the view area (a z-buffered point sprite per
+//! particle, redrawn only when a new frame arrives or the view moves) shown as a single sprite,
+//! so the renderer draws one textured quad whatever the particle count (a mesh costs a software
+//! rasteriser per vertex: docs/decisions.md). 3D scenes are projected through an orbit view
+//! (with an optional clipping plane), so the window needs only the 2D renderer. The rasteriser
+//! itself is `src/draw/`; walls and obstacles are `outlines.rs`.
 
 use super::layout::{PANEL_WIDTH, PLOTS_HEIGHT};
-pub use crate::draw::{Projector, colour_map, pad};
 use crate::draw::{Dot, FLUID, OBSTACLE, WALL, rgba8, splat};
+pub use crate::draw::{Projector, colour_map, pad};
 use crate::sandbox::{Frame, ParticleField, SimView};
 use crate::scene::ShapeSpec;
 use bevy::asset::RenderAssetUsages;
@@ -91,6 +90,10 @@ struct Drawn {
 
 pub struct ViewPlugin;
 
+/// The camera is fitted to the scene in this set; what draws over the view runs after it.
+#[derive(SystemSet, Debug, Clone, PartialEq, Eq, Hash)]
+pub struct CameraFit;
+
 impl Plugin for ViewPlugin {
     fn build(&self, app: &mut App) {
         app.init_resource::<ViewSettings>()
@@ -98,13 +101,16 @@ impl Plugin for ViewPlugin {
             .init_resource::<Drawn>()
             .insert_resource(ClearColor(Color::srgb(0.08, 0.08, 0.10)))
             .add_systems(Startup, setup)
-            .add_systems(Update, (fit_camera, draw_particles, draw_solids).chain());
+            .add_systems(
+                Update,
+                (fit_camera.in_set(CameraFit), draw_particles).chain(),
+            );
     }
 }
 
 fn setup(mut commands: Commands, mut images: ResMut<Assets<Image>>) {
     // No multisampling, tonemapping or dithering: flat colours need none of them, and with a
-    // software rasteriser each is a full-screen pass (4x MSAA alone cost 80 ms a frame here).
+    // software rasteriser each is a full-screen pass (docs/decisions.md, "The window").
     commands.spawn((
         Camera2d,
         SimCamera,
@@ -137,7 +143,6 @@ fn setup(mut commands: Commands, mut images: ResMut<Assets<Image>>) {
         .id();
     commands.insert_resource(ParticleImage { handle, sprite });
 }
-
 
 /// Fits the camera to the tank when a new scene arrives.
 fn fit_camera(
@@ -273,8 +278,7 @@ fn draw_particles(
             }
         });
     // A particle covers its spacing dx. The image spans only the particles' bounding box: a
-    // window-sized sprite cost ~23 ms of single-thread llvmpipe work per 1280x800 frame here, and
-    // the box took the whole frame from 89 to 72 ms.
+    // software rasteriser pays for every pixel of a window-sized sprite (docs/decisions.md).
     let raster = splat(dots, frame.dx / map.scale, area);
     let (bbox, rgba) = (raster.bbox, raster.rgba);
     let (bw, bh) = (bbox.width() as usize, bbox.height() as usize);
@@ -298,7 +302,7 @@ fn draw_particles(
 /// The sim camera's mapping between world coordinates (of the view plane) and the window's
 /// physical pixels (y down); the particle image and the outline clipping both use it.
 #[derive(Clone, Copy, Debug)]
-struct PixelMap {
+pub(super) struct PixelMap {
     centre: Vec2,
     /// World units per physical pixel.
     scale: f32,
@@ -307,7 +311,7 @@ struct PixelMap {
 }
 
 impl PixelMap {
-    fn new(window: &Window, camera: &Transform, ortho: &OrthographicProjection) -> Self {
+    pub(super) fn new(window: &Window, camera: &Transform, ortho: &OrthographicProjection) -> Self {
         PixelMap {
             centre: camera.translation.truncate(),
             scale: ortho.scale / window.scale_factor(),
@@ -322,7 +326,7 @@ impl PixelMap {
         let d = (p - self.centre) / self.scale;
         Vec2::new(self.half.x + d.x, self.half.y - d.y)
     }
-    fn world(self, px: Vec2) -> Vec2 {
+    pub(super) fn world(self, px: Vec2) -> Vec2 {
         self.centre + Vec2::new(px.x - self.half.x, self.half.y - px.y) * self.scale
     }
 }
@@ -338,169 +342,4 @@ pub fn view_area(window: &Window) -> IRect {
     let x0 = ((PANEL_WIDTH * sf) as i32).min(w);
     let y1 = (h - (PLOTS_HEIGHT * sf) as i32).max(0);
     IRect::new(x0, 0, w, y1)
-}
-
-/// Outline points of a shape, in world coordinates (2D: the outline; 3D: the box's 12 edges as
-/// pairs, a sphere's 3 great circles).
-pub fn outline(shape: &ShapeSpec, offset: [f64; 3], dim: usize) -> Vec<Vec<[f32; 3]>> {
-    let o = |p: [f32; 3]| {
-        [
-            p[0] + offset[0] as f32,
-            p[1] + offset[1] as f32,
-            p[2] + offset[2] as f32,
-        ]
-    };
-    match shape {
-        ShapeSpec::Box { min, max } => {
-            let (a, b) = (pad(min), pad(max));
-            if dim < 3 {
-                vec![
-                    [
-                        [a[0], a[1], 0.0],
-                        [b[0], a[1], 0.0],
-                        [b[0], b[1], 0.0],
-                        [a[0], b[1], 0.0],
-                        [a[0], a[1], 0.0],
-                    ]
-                    .map(o)
-                    .to_vec(),
-                ]
-            } else {
-                let c = |i: usize| {
-                    o([
-                        if i & 1 == 0 { a[0] } else { b[0] },
-                        if i & 2 == 0 { a[1] } else { b[1] },
-                        if i & 4 == 0 { a[2] } else { b[2] },
-                    ])
-                };
-                let mut edges = vec![];
-                for i in 0..8 {
-                    for bit in [1, 2, 4] {
-                        if i & bit == 0 {
-                            edges.push(vec![c(i), c(i | bit)]);
-                        }
-                    }
-                }
-                edges
-            }
-        }
-        ShapeSpec::Sphere { center, radius } => {
-            let c = pad(center);
-            let r = *radius as f32;
-            let circle = |plane: usize| {
-                (0..=48)
-                    .map(|k| {
-                        let t = k as f32 / 48.0 * std::f32::consts::TAU;
-                        let (s, cs) = t.sin_cos();
-                        let mut p = c;
-                        let (u, v) = [(0, 1), (0, 2), (1, 2)][plane];
-                        p[u] += r * cs;
-                        p[v] += r * s;
-                        o(p)
-                    })
-                    .collect::<Vec<_>>()
-            };
-            if dim < 3 {
-                vec![circle(0)]
-            } else {
-                (0..3).map(circle).collect()
-            }
-        }
-        ShapeSpec::Polygon { vertices } => {
-            let mut pts: Vec<[f32; 3]> = vertices
-                .iter()
-                .map(|v| o([v[0] as f32, v[1] as f32, 0.0]))
-                .collect();
-            if let Some(&first) = pts.first() {
-                pts.push(first);
-            }
-            vec![pts]
-        }
-    }
-}
-
-fn draw_solids(
-    view: Res<SimView>,
-    settings: Res<ViewSettings>,
-    windows: Query<&Window>,
-    camera: Query<(&Transform, &Projection), With<SimCamera>>,
-    mut gizmos: Gizmos,
-) {
-    let Some(frame) = &view.frame else { return };
-    let (Ok(window), Ok((cam_tf, Projection::Orthographic(ortho)))) =
-        (windows.single(), camera.single())
-    else {
-        return;
-    };
-    // The panels are unfilled, so outlines are clipped to the view area like the particles.
-    let area = view_area(window).as_rect();
-    let map = PixelMap::new(window, cam_tf, ortho);
-    let clip = Rect::from_corners(map.world(area.min), map.world(area.max));
-    let proj = projector_for(frame, &settings);
-    for s in &frame.solids {
-        let colour = if s.tank {
-            Color::srgb(0.75, 0.75, 0.8)
-        } else {
-            Color::srgb(0.95, 0.65, 0.3)
-        };
-        for strip in outline(&s.shape, s.offset, frame.dimension) {
-            for pair in strip.windows(2) {
-                let (a, b) = (proj.project(pair[0]).0, proj.project(pair[1]).0);
-                if let Some((a, b)) = clip_segment(a, b, clip) {
-                    gizmos.line_2d(a, b, colour);
-                }
-            }
-        }
-    }
-}
-
-/// The part of segment a–b inside `r` (Liang–Barsky), if any.
-pub fn clip_segment(a: Vec2, b: Vec2, r: Rect) -> Option<(Vec2, Vec2)> {
-    let d = b - a;
-    let (mut t0, mut t1) = (0.0f32, 1.0f32);
-    for (p, q) in [
-        (-d.x, a.x - r.min.x),
-        (d.x, r.max.x - a.x),
-        (-d.y, a.y - r.min.y),
-        (d.y, r.max.y - a.y),
-    ] {
-        if p == 0.0 {
-            if q < 0.0 {
-                return None;
-            }
-        } else {
-            let t = q / p;
-            if p < 0.0 {
-                t0 = t0.max(t);
-            } else {
-                t1 = t1.min(t);
-            }
-        }
-    }
-    (t0 <= t1).then(|| (a + t0 * d, a + t1 * d))
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn segments_are_clipped_to_the_rectangle() {
-        let r = Rect::new(0.0, 0.0, 1.0, 1.0);
-        let inside = (Vec2::new(0.2, 0.2), Vec2::new(0.8, 0.5));
-        assert_eq!(clip_segment(inside.0, inside.1, r), Some(inside));
-        let (a, b) = clip_segment(Vec2::new(-1.0, 0.5), Vec2::new(2.0, 0.5), r).unwrap();
-        assert!(
-            (a - Vec2::new(0.0, 0.5)).length() < 1e-6 && (b - Vec2::new(1.0, 0.5)).length() < 1e-6
-        );
-        assert_eq!(
-            clip_segment(Vec2::new(-1.0, 2.0), Vec2::new(2.0, 2.0), r),
-            None
-        );
-        // A diagonal that passes beside the corner.
-        assert_eq!(
-            clip_segment(Vec2::new(1.5, 0.0), Vec2::new(2.5, 1.0), r),
-            None
-        );
-    }
 }

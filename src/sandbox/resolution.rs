@@ -4,19 +4,17 @@
 //! The headless run never comes here: it always uses the scene's spacing.
 
 use crate::scene::SceneSpec;
-use crate::sim::{SimClock, SimStatus};
 use crate::session::headless_app;
+use crate::sim::{SimClock, SimStatus};
 use std::time::{Duration, Instant};
 
 /// Wall seconds one simulated second may cost in the window (issue 15: a 1 s dam break is
 /// watched in about half a minute).
 pub const WINDOW_BUDGET_S: f64 = 30.0;
-/// The share of the measured headless throughput the window keeps while drawing, as measured
-/// on this 2-core machine under Xvfb with Mesa's llvmpipe: the window measures with its own
-/// solver pool (one core fewer than the machine) and then keeps 34–37 % of that pool's
-/// throughput in 2D, 56–58 % in 3D (README's window table; the software renderer takes more
-/// than the one core it is left). The headless cost aimed for is the budget times the lower
-/// figure, so the *window* stays within the budget.
+/// The share of the measured headless throughput (on the window's own solver pool, one core
+/// fewer than the machine) the window keeps while drawing: the lower of the 2D and 3D figures
+/// measured under Xvfb with llvmpipe (docs/decisions.md, README's window table). The headless
+/// cost aimed for is the budget times this share, so the *window* stays within the budget.
 pub const WINDOW_SHARE: f64 = 0.35;
 /// Coarsening factors offered, from the scene's spacing up.
 pub const COARSENING: [f64; 7] = [1.0, 1.5, 2.0, 3.0, 4.0, 6.0, 8.0];
@@ -204,9 +202,24 @@ mod tests {
     #[test]
     fn costs_scale_by_particles_over_spacing() {
         let mut rungs = vec![
-            Rung { dx: 0.002, particles: 40_000, cost: f64::NAN, measured: false },
-            Rung { dx: 0.004, particles: 10_000, cost: 10.0, measured: true },
-            Rung { dx: 0.008, particles: 2_500, cost: f64::NAN, measured: false },
+            Rung {
+                dx: 0.002,
+                particles: 40_000,
+                cost: f64::NAN,
+                measured: false,
+            },
+            Rung {
+                dx: 0.004,
+                particles: 10_000,
+                cost: 10.0,
+                measured: true,
+            },
+            Rung {
+                dx: 0.008,
+                particles: 2_500,
+                cost: f64::NAN,
+                measured: false,
+            },
         ];
         rescale(&mut rungs);
         assert!((rungs[0].cost - 80.0).abs() < 1e-9);

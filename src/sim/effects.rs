@@ -178,7 +178,7 @@ impl<const D: usize> Plugin for ObstacleMotionPlugin<D> {
             (
                 prescribe_solid_velocities::<D>
                     .in_set(SphSystems::Prepare)
-                    .after(super::entities::solid_velocities_into_core::<D>),
+                    .after(super::entities::solids_into_core::<D>),
                 track_solid_offsets::<D>.in_set(SphSystems::Diagnostics),
             ),
         );

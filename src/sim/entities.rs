@@ -1,10 +1,11 @@
 //! Particles, solids and probes as entities: solid entities are the authority for their
-//! velocity (a system copies it into the core), and particle components mirror the core at the
+//! place and velocity (a system copies them into the core), and particle components mirror the core at the
 //! cadence a reader asks for ([`ParticleMirror`]).
 
 use super::probes::{Probe, ProbeSeries};
 use super::state::*;
 use crate::core::particles::Kind;
+use crate::core::vector::Vect;
 use crate::geometry::solid::SolidGeometry;
 use bevy::prelude::*;
 use std::time::Instant;
@@ -41,10 +42,11 @@ pub struct Tank;
 #[derive(Component, Clone, Copy, Debug)]
 pub struct Obstacle;
 
-/// A solid's motion. `velocity` is the authority: write it to move the solid (the sandbox's drag
-/// does) and [`solid_velocities_into_core`] hands it to the core at the start of the next step.
-/// `offset`, how far the solid has moved from its scene position, is the core's result,
-/// written back after every step.
+/// A solid's place and motion; the entity is the authority for both, and [`solids_into_core`]
+/// hands them to the core at the start of the next step. Write `velocity` to move the solid
+/// (the sandbox's drag does); write `offset` (how far it sits from its scene position) to place
+/// it there at once. The core's integration of the velocity is written back to `offset` after
+/// every step.
 #[derive(Component, Clone, Copy, Debug, Default)]
 pub struct SolidPose {
     pub offset: [f32; 3],
@@ -75,7 +77,6 @@ pub struct Motion(pub crate::scene::MotionSpec);
 /// Particle entities by particle id.
 #[derive(Resource, Clone, Debug, Default)]
 pub struct ParticleEntities(pub Vec<Entity>);
-
 
 /// Startup: one entity per solid, per particle (boundary particles as children of their solid)
 /// and per probe.
@@ -185,15 +186,35 @@ pub fn spawn_entities<const D: usize>(world: &mut World) {
     }
 }
 
-/// Prepare: each solid entity's velocity into the core, where its boundary particles and the
-/// wall's Riemann state take it from.
-pub fn solid_velocities_into_core<const D: usize>(
+/// Prepare: each solid entity into the core. Its velocity is handed to the core, where its
+/// boundary particles and the wall's Riemann state take it from. Its offset is compared with
+/// the core's: they differ only when something wrote the entity since the last writeback (the
+/// core's own motion is written back every step), and then the solid is placed there — its
+/// boundary particles shift by the difference before this step's binning. Fluid the solid now
+/// overlaps is put on its nearest face by the walls' put-back (`keep_fluid_out_of_solids`) at
+/// the first sub-step and counted in `wall_put_backs`: a placement is an event, not a motion.
+pub fn solids_into_core<const D: usize>(
     mut st: ResMut<SphState<D>>,
     solids: Query<(&Solid, &SolidPose)>,
 ) {
+    let st = &mut *st;
     for (solid, pose) in &solids {
-        if let Some(s) = st.solids.get_mut(solid.index as usize) {
-            s.velocity = crate::core::vector::Vect(std::array::from_fn(|i| pose.velocity[i]));
+        let k = solid.index as usize;
+        let Some(s) = st.solids.get_mut(k) else {
+            continue;
+        };
+        s.velocity = Vect(std::array::from_fn(|i| pose.velocity[i]));
+        let wanted = Vect::<D>(std::array::from_fn(|i| pose.offset[i]));
+        let shift = wanted - st.solid_offsets[k];
+        if shift == Vect::ZERO {
+            continue;
+        }
+        st.solid_offsets[k] = wanted;
+        let p = &mut st.particles;
+        for (x, kind) in p.pos.iter_mut().zip(&p.kind) {
+            if *kind == Kind::Boundary(solid.index) {
+                *x += shift;
+            }
         }
     }
 }

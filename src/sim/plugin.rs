@@ -19,7 +19,7 @@
 
 use super::effects::EffectPlugins;
 use super::entities::{
-    particle_mirror_due, solid_velocities_into_core, spawn_entities, write_back_particles,
+    particle_mirror_due, solids_into_core, spawn_entities, write_back_particles,
     write_back_solids,
 };
 use super::probes::{ProbeClock, sample_probes};
@@ -94,7 +94,7 @@ impl<const D: usize> Plugin for SphCorePlugin<D> {
             .add_systems(
                 FixedUpdate,
                 (
-                    solid_velocities_into_core::<D>.in_set(SphSystems::Prepare),
+                    solids_into_core::<D>.in_set(SphSystems::Prepare),
                     bin_and_list::<D>.in_set(SphSystems::Bin),
                     run_acoustic_substeps::<D>.in_set(SphSystems::Integrate),
                     (advance_clock::<D>, guard::<D>, sample_probes::<D>)

@@ -28,7 +28,7 @@ pub struct Variant {
 
 /// Classic WCSPH needs a density filter, as classic codes have (the Shepard filter of
 /// Colagrossi & Landrini 2003): without one the particle in the tank's corner is ejected and
-/// the run's guard trips (t = 0.03 s in 3D at H/dx = 20, 0.18 s in 2D at H/dx = 40). It gets
+/// the run's guard trips (docs/decisions.md). It gets
 /// density reinitialisation by summation once per advection step.
 pub const CLASSIC_FILTER: &str =
     r#"effects=["Gravity","Viscosity","KernelCorrection","DensityReinitialisation"]"#;
