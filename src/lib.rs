@@ -14,6 +14,7 @@ pub mod geometry;
 #[cfg(feature = "gui")]
 pub mod gui;
 pub mod output;
+pub mod parallel;
 pub mod reference;
 pub mod sandbox;
 pub mod scene;

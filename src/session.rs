@@ -158,12 +158,25 @@ impl Plugin for SphPlugin {
 /// A windowless app running `scene`: every `update` runs exactly one fixed step, i.e. one
 /// advection step, as fast as the machine allows.
 pub fn headless_app(scene: SceneSpec, threads: Option<usize>) -> App {
+    headless_app_across(scene, threads, None)
+}
+
+/// [`headless_app`] as this process's part of a run split across `ranks` (`None`: the whole
+/// run here).
+pub fn headless_app_across(
+    scene: SceneSpec,
+    threads: Option<usize>,
+    ranks: Option<crate::parallel::Ranks>,
+) -> App {
     let n = crate::sim::app::thread_budget(threads);
     let mut app = App::new();
     app.add_plugins(MinimalPlugins.set(TaskPoolPlugin {
         task_pool_options: TaskPoolOptions::with_num_threads(n),
     }))
-    .insert_resource(TimeUpdateStrategy::FixedTimesteps(1))
-    .add_plugins(SphPlugin { scene });
+    .insert_resource(TimeUpdateStrategy::FixedTimesteps(1));
+    if let Some(r) = ranks {
+        app.insert_resource(r);
+    }
+    app.add_plugins(SphPlugin { scene });
     app
 }

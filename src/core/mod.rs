@@ -9,6 +9,7 @@ pub mod integrate;
 pub mod kernel;
 pub mod lattice;
 pub mod particles;
+pub mod record;
 pub mod periodic;
 pub mod rates;
 pub mod roughness;

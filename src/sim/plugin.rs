@@ -26,6 +26,8 @@ use super::probes::{ProbeClock, sample_probes};
 use super::stages::*;
 use super::sets::*;
 use super::state::*;
+use crate::parallel::Ranks;
+use crate::parallel::plugin::DecompositionPlugin;
 use crate::scene::SceneSpec;
 use bevy::prelude::*;
 
@@ -117,6 +119,14 @@ impl<const D: usize> Plugin for SphCorePlugin<D> {
                 ),
             )
             .add_plugins(EffectPlugins::<D>::for_scene(&scene));
+        // A run split across ranks: the same schedule plus the exchanges.
+        if let Some(ranks) = app.world().get_resource::<Ranks>().cloned() {
+            app.add_plugins(DecompositionPlugin::<D> {
+                scene,
+                ranks,
+                _dim: std::marker::PhantomData,
+            });
+        }
     }
 }
 

@@ -165,9 +165,19 @@ pub fn surge_front<const D: usize>(st: &SphState<D>, axis: usize) -> f64 {
 
 /// Kinetic, potential (relative to the origin, −m g·x) and internal energy of the fluid.
 pub fn energy<const D: usize>(parts: &Particles<D>, scheme: &Scheme<D>) -> [f64; 3] {
+    energy_where(parts, scheme, |_| true)
+}
+
+/// [`energy`] of the fluid particles `counted` accepts (a split run counts each particle on the
+/// rank that owns it, not its halo copies).
+pub fn energy_where<const D: usize>(
+    parts: &Particles<D>,
+    scheme: &Scheme<D>,
+    counted: impl Fn(usize) -> bool,
+) -> [f64; 3] {
     let (mut k, mut u, mut e) = (0.0f64, 0.0f64, 0.0f64);
     for i in 0..parts.len() {
-        if parts.kind[i].is_fluid() {
+        if parts.kind[i].is_fluid() && counted(i) {
             let m = parts.mass[i] as f64;
             k += 0.5 * m * parts.vel[i].norm_squared() as f64;
             u -= m * scheme.gravity.dot(parts.pos[i]) as f64;

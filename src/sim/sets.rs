@@ -55,6 +55,11 @@ pub struct ActiveScene(pub SceneSpec);
 #[derive(Resource, Default, Clone, Copy, Debug)]
 pub struct SubstepDt(pub f32);
 
+/// How the ranks of a split run agree on a time step: each proposes its own, all take the
+/// smallest. Absent in one process (the step is the process's own).
+#[derive(Resource, Clone)]
+pub struct AgreeOnStep(pub std::sync::Arc<dyn Fn(f64) -> f64 + Send + Sync>);
+
 /// Systems of the step run only while the simulation is running.
 pub fn sim_running(status: Res<SimStatus>) -> bool {
     *status == SimStatus::Running

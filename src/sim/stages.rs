@@ -1,9 +1,9 @@
 //! The systems of the core schedule: thin wrappers that time a stage and call the numerical core.
 
 use super::pacing::SubstepPacer;
-use super::sets::{AcousticSchedule, SubstepDt};
+use super::sets::{AcousticSchedule, AgreeOnStep, SubstepDt};
 use super::state::*;
-use crate::core::grid::{build_neighbours, sort_by_cell};
+use crate::core::grid::{build_neighbours, sort_by_cell, sort_by_cell_anchored};
 use crate::core::integrate;
 use crate::core::rates::{continuity_rates, momentum_rates};
 use crate::core::vector::Vect;
@@ -28,6 +28,7 @@ pub fn new_state<const D: usize>(scene: &SceneSpec) -> SphState<D> {
         solids,
         slot_of_id: (0..n as u32).collect(),
         dx: derived_numbers(scene).dx,
+        lattice_anchor: None,
         initial_energy: None,
     };
     rebuild_lists(&mut st);
@@ -48,7 +49,11 @@ pub(crate) fn rebin<const D: usize>(st: &mut SphState<D>) {
     } else {
         st.scheme.kernel.support()
     };
-    st.grid = sort_by_cell(&mut st.particles, support, st.scheme.periodic.as_ref());
+    let periodic = st.scheme.periodic.as_ref();
+    st.grid = match st.lattice_anchor {
+        Some(anchor) => sort_by_cell_anchored(&mut st.particles, support, periodic, anchor),
+        None => sort_by_cell(&mut st.particles, support, periodic),
+    };
     for (k, &id) in st.particles.id.iter().enumerate() {
         st.slot_of_id[id as usize] = k as u32;
     }
@@ -87,11 +92,13 @@ pub fn bin_and_list<const D: usize>(
 pub fn run_acoustic_substeps<const D: usize>(world: &mut World) {
     let t0 = Instant::now();
     let viscous = world.resource::<SphState<D>>().scheme.viscosity > 0.0;
+    let agree = world.get_resource::<AgreeOnStep>().map(|a| a.0.clone());
+    let agreed = |dt: f64| agree.as_ref().map_or(dt, |f| f(dt));
     let (dt_adv, remaining_time) = {
         let st = world.resource::<SphState<D>>();
         let clock = world.resource::<SimClock>();
         let dt = integrate::advection_dt(&st.particles, &st.scheme, viscous) as f64;
-        (dt, clock.end_time - clock.time)
+        (agreed(dt), clock.end_time - clock.time)
     };
     // Land exactly on end_time rather than overshooting it.
     let dt_adv = dt_adv.min(remaining_time.max(0.0));
@@ -105,7 +112,7 @@ pub fn run_acoustic_substeps<const D: usize>(world: &mut World) {
         let t_sub = Instant::now();
         let dt_ac = {
             let st = world.resource::<SphState<D>>();
-            integrate::acoustic_dt(&st.particles, &st.scheme) as f64
+            agreed(integrate::acoustic_dt(&st.particles, &st.scheme) as f64)
         };
         let dt = dt_ac.min(dt_adv - used);
         world.resource_mut::<SubstepDt>().0 = dt as f32;

@@ -21,6 +21,10 @@ pub struct SphState<const D: usize> {
     /// `slot_of_id[id]` is the particle's current index in the sorted arrays.
     pub slot_of_id: Vec<u32>,
     pub dx: f32,
+    /// A cell lattice fixed for the whole run (`None`: cells around the particles at each
+    /// sort). A run split across ranks anchors it, so that each particle's neighbours come in
+    /// the same order on any rank (`core::grid::sort_by_cell_anchored`).
+    pub lattice_anchor: Option<Vect<D>>,
     /// Initial total energy, for the drift diagnostic.
     pub initial_energy: Option<f64>,
 }
@@ -181,8 +185,12 @@ impl WorkCounters {
 /// A hash of the particle state (ids, positions, velocities, densities, pressures), for checking
 /// that two runs agree bit for bit.
 pub fn state_hash<const D: usize>(st: &SphState<D>) -> u64 {
+    hash_particles(&st.particles)
+}
+
+/// Hash of id, position, velocity, density and pressure of every particle, in array order.
+pub fn hash_particles<const D: usize>(p: &Particles<D>) -> u64 {
     use std::hash::{Hash, Hasher};
-    let p = &st.particles;
     let mut h = std::collections::hash_map::DefaultHasher::new();
     for i in 0..p.len() {
         p.id[i].hash(&mut h);

@@ -1,0 +1,125 @@
+//! Contract (issue 17 items 1–2): a run split across ranks is the same run. The seed's 2D dam
+//! break against its obstacle and the 3D SPHERIC box case, run on 2 and 3 in-process ranks
+//! (the loopback communicator, the same decomposition MPI runs), give after 200 advection steps
+//! the same state hash — every particle's id, position, velocity, density and pressure, bit for
+//! bit — as on one rank, with the rank count changing nothing but who computes what. Bitwise
+//! is the tolerance because nothing in the decomposition may change a sum: each particle's
+//! neighbours come in the anchored lattice's id order on any rank, halo copies are their
+//! owners' records after every pair pass, and the time step is a minimum (exact).
+//! Also: the ranks partition the particles (each owned once), the slabs rebalance when the
+//! loads drift past the threshold, and moving obstacles (prescribed motion) and a periodic box
+//! (Taylor–Green, wrapping across the slab seam) stay bitwise too.
+//! Broken once: the halo refresh after the kick left out (only the one at the end of the
+//! sub-step) → the 2-rank hash differs from 1 rank's.
+
+mod common;
+
+use bevy::prelude::*;
+use sluice::parallel::gather::state_hash;
+use sluice::parallel::threads::across_threads;
+use sluice::parallel::{Collectives, Decomposition};
+use sluice::scene::SceneSpec;
+use sluice::sim::{SimClock, SimStatus, SphState};
+
+struct RankRun {
+    hash: u64,
+    owned: u64,
+    total: usize,
+    time: f64,
+    rebalances: u64,
+    halo: u64,
+}
+
+fn run<const D: usize>(scene: &SceneSpec, ranks: usize, steps: usize) -> Vec<RankRun> {
+    across_threads(scene, ranks, |app: &mut App| {
+        for _ in 0..steps {
+            app.update();
+            let status = app.world().resource::<SimStatus>().clone();
+            assert!(
+                !matches!(status, SimStatus::Failed(_)),
+                "the run failed: {status:?}"
+            );
+            if status == SimStatus::Finished {
+                break; // every rank finishes at the same step: the clock is shared
+            }
+        }
+        let world = app.world();
+        let (st, d) = (
+            world.resource::<SphState<D>>(),
+            world.resource::<Decomposition>(),
+        );
+        let owned = (0..st.particles.len()).filter(|&i| d.owns(i)).count() as u64;
+        RankRun {
+            hash: state_hash(st, d),
+            owned,
+            total: d.comm.gather_u64(owned).iter().sum::<u64>() as usize,
+            time: world.resource::<SimClock>().time,
+            rebalances: d.stats.rebalances,
+            halo: d.stats.halo_particles,
+        }
+    })
+}
+
+fn same_on_any_rank_count<const D: usize>(scene: SceneSpec, steps: usize) -> Vec<Vec<RankRun>> {
+    let n = sluice::session::for_dimension(D)
+        .unwrap()
+        .count_particles(&scene);
+    let runs: Vec<Vec<RankRun>> = [1, 2, 3]
+        .iter()
+        .map(|&r| run::<D>(&scene, r, steps))
+        .collect();
+    let one = runs[0][0].hash;
+    for (k, ranks) in runs.iter().enumerate() {
+        for (rank, r) in ranks.iter().enumerate() {
+            assert_eq!(r.total, n, "{} ranks hold every particle once", k + 1);
+            assert_eq!(r.time, runs[0][0].time, "the same clock on every rank");
+            assert_eq!(
+                r.hash,
+                one,
+                "{} ranks (rank {rank}) after {steps} steps differ from one rank",
+                k + 1
+            );
+        }
+        if k > 0 {
+            assert!(ranks.iter().all(|r| r.halo > 0), "every rank holds a halo");
+            assert!(ranks.iter().all(|r| r.owned > 0));
+        }
+    }
+    runs
+}
+
+#[test]
+fn dam_break_against_the_obstacle_2d_is_the_same_on_2_and_3_ranks() {
+    let scene = common::scene("dam_break_obstacle_2d.ron", &["particle_spacing=0.02"]);
+    let runs = same_on_any_rank_count::<2>(scene, 200);
+    // The column spreads to the right: the slabs cut at the start no longer balance.
+    for (k, ranks) in runs.iter().enumerate().skip(1) {
+        eprintln!(
+            "{} ranks: owned {:?}, halo {:?}, rebalances {}, t = {:.4}",
+            k + 1,
+            ranks.iter().map(|r| r.owned).collect::<Vec<_>>(),
+            ranks.iter().map(|r| r.halo).collect::<Vec<_>>(),
+            ranks[0].rebalances,
+            ranks[0].time
+        );
+        assert!(ranks[0].rebalances > 0, "{} ranks never rebalanced", k + 1);
+    }
+}
+
+#[test]
+fn a_moving_obstacle_crosses_the_slabs_and_the_run_stays_the_same() {
+    let scene = common::scene("hard/moving_obstacle.ron", &["particle_spacing=0.01"]);
+    same_on_any_rank_count::<2>(scene, 200);
+}
+
+#[test]
+fn a_periodic_box_wraps_across_the_slab_seam_and_stays_the_same() {
+    let scene = common::scene("taylor_green_2d.ron", &["particle_spacing=0.04"]);
+    same_on_any_rank_count::<2>(scene, 200);
+}
+
+#[test]
+fn spheric_box_3d_is_the_same_on_2_and_3_ranks() {
+    let scene = common::scene("spheric_test2_3d.ron", &["particle_spacing=0.05"]);
+    same_on_any_rank_count::<3>(scene, 200);
+}
