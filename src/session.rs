@@ -174,9 +174,16 @@ pub fn headless_app_across(
         task_pool_options: TaskPoolOptions::with_num_threads(n),
     }))
     .insert_resource(TimeUpdateStrategy::FixedTimesteps(1));
+    let split = ranks.is_some();
     if let Some(r) = ranks {
         app.insert_resource(r);
     }
     app.add_plugins(SphPlugin { scene });
+    // A split run's systems run in order on this thread: a rank waiting at an exchange must
+    // not hold a task-pool thread that another rank's system (in-process ranks) needs, and
+    // collective calls never run side by side.
+    if split {
+        crate::sim::app::run_schedules_on_this_thread(&mut app);
+    }
     app
 }

@@ -51,7 +51,7 @@ fn a_resumed_run_matches_the_uninterrupted_one_bitwise() {
     assert!(sluice(&b).status.success());
     // Throw away what came after the checkpoint (t ≈ 0.07), as a crash would, then resume.
     std::fs::remove_file(split.join("summary.json")).unwrap();
-    let ck = sluice::output::checkpoint::read(&split).unwrap();
+    let ck = sluice::output::checkpoint::read(&split, None).unwrap();
     assert!(ck.scene.particle_spacing == 0.008);
     let out = sluice(&["run", "--resume", split.to_str().unwrap(), "-q"]);
     assert!(
@@ -111,7 +111,7 @@ fn sigkill_at_any_moment_leaves_a_readable_checkpoint() {
         }
         child.wait().unwrap();
         if dir.join(sluice::output::checkpoint::FILE).exists() {
-            let ck = sluice::output::checkpoint::read(&dir);
+            let ck = sluice::output::checkpoint::read(&dir, None);
             assert!(ck.is_ok(), "round {round}: {}", ck.err().unwrap());
         }
     }

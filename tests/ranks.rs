@@ -31,7 +31,7 @@ struct RankRun {
 }
 
 fn run<const D: usize>(scene: &SceneSpec, ranks: usize, steps: usize) -> Vec<RankRun> {
-    across_threads(scene, ranks, |app: &mut App| {
+    across_threads(scene, ranks, None, |app: &mut App| {
         for _ in 0..steps {
             app.update();
             let status = app.world().resource::<SimStatus>().clone();

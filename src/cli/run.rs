@@ -2,9 +2,10 @@
 
 use crate::output::checkpoint;
 use crate::output::export::ExportLog;
+use crate::parallel::{Collectives, Ranks};
 use crate::scene::{FrameFormat, SceneSpec, load_scene};
+use crate::session::headless_app_across;
 use crate::sim::{SimClock, SimStatus, run_headless};
-use crate::session::headless_app;
 use bevy::prelude::*;
 use clap::Args;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
@@ -77,13 +78,25 @@ pub fn run(args: &RunArgs) -> i32 {
         eprintln!("error: --until must be a positive, finite simulated time in seconds, got {t}");
         return 2;
     }
+    // Under an MPI launcher (a build with `--features mpi`) this process is one rank of a
+    // split run; every rank goes through the same steps below.
+    let ranks = match crate::parallel::launch::ranks() {
+        Ok(r) => r,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return 2;
+        }
+    };
     if let Some(dir) = &args.resume {
-        return match checkpoint::read(dir) {
-            Ok(ck) => run_scene(ck.scene.clone(), dir, args, Some(ck)),
-            Err(e) => {
-                eprintln!("error: {e}");
-                2
-            }
+        let which = ranks.as_ref().map(|r| (r.0.rank(), r.0.size()));
+        let ck = checkpoint::read(dir, which);
+        if let Err(e) = &ck {
+            eprintln!("error: {e}");
+        }
+        // Every rank goes on only if every rank could read its part.
+        return match (ck, agree_all_ok(&ranks, false)) {
+            (Ok(ck), true) => run_scene(ck.scene.clone(), dir, args, Some(ck), ranks),
+            _ => 2,
         };
     }
     if let Some(t) = args.checkpoint_every
@@ -126,11 +139,29 @@ pub fn run(args: &RunArgs) -> i32 {
         .out
         .clone()
         .unwrap_or_else(|| super::default_out_dir(scene_path));
-    if let Err(msg) = prepare_out_dir(&out, args.force) {
+    // One rank prepares the directory; all learn whether it could.
+    let rank0 = ranks.as_ref().is_none_or(|r| r.0.rank() == 0);
+    let prepared = if rank0 {
+        prepare_out_dir(&out, args.force)
+    } else {
+        Ok(())
+    };
+    if let Err(msg) = &prepared {
         eprintln!("error: {msg}");
+    }
+    if !agree_all_ok(&ranks, prepared.is_err()) {
         return 2;
     }
-    run_scene(scene, &out, args, None)
+    run_scene(scene, &out, args, None, ranks)
+}
+
+/// Whether no rank failed (`failed`: this one did), agreed by every rank of a split run so
+/// that none waits at an exchange for a rank that gave up.
+fn agree_all_ok(ranks: &Option<Ranks>, failed: bool) -> bool {
+    match ranks {
+        Some(r) => !r.0.any(failed),
+        None => !failed,
+    }
 }
 
 /// Opens the window on `scene`, or says in one line why it cannot and how to run headless.
@@ -174,7 +205,7 @@ fn prepare_out_dir(out: &Path, force: bool) -> Result<(), String> {
             let ours = (name.starts_with("frame_") || name.starts_with("probe_"))
                 || name == "particles.pvd"
                 || name == "summary.json"
-                || name == checkpoint::FILE;
+                || checkpoint::is_checkpoint_file(&name);
             if ours {
                 std::fs::remove_file(entry.path())
                     .map_err(|e| format!("cannot remove {name}: {e}"))?;
@@ -205,7 +236,14 @@ fn run_scene(
     out: &Path,
     args: &RunArgs,
     resume: Option<checkpoint::Checkpoint>,
+    ranks: Option<Ranks>,
 ) -> i32 {
+    // A split run: rank 0 speaks for the run (every rank computes the same summary).
+    let speaker = ranks.as_ref().is_none_or(|r| r.0.rank() == 0);
+    let quiet = args.quiet || !speaker;
+    let ranks_line = ranks
+        .as_ref()
+        .map(|r| format!(", split across {}", r.0.describe()));
     // --until replaces end_time, later as well as earlier (the clock's end is what the last
     // step lands on).
     let mut scene = scene;
@@ -215,7 +253,7 @@ fn run_scene(
     let mut end = scene.end_time;
     let name = scene.name.clone();
     let format = scene.output.format;
-    let mut app = headless_app(scene, args.threads);
+    let mut app = headless_app_across(scene, args.threads, ranks);
     let sim = crate::session::sim(app.world());
     sim.add_export(&mut app, out, format);
     crate::sim::app::ready(&mut app);
@@ -232,13 +270,16 @@ fn run_scene(
         end = clock.end_time;
     }
     let n = sim.particles(app.world());
-    if !args.quiet {
+    if !quiet {
         eprintln!(
-            "sluice: {name}: {n} particles, to t = {end} s, writing {}",
+            "sluice: {name}: {n} particles{}, to t = {end} s, writing {}",
+            ranks_line
+                .as_deref()
+                .map_or(String::new(), |l| format!(" on this rank{l}")),
             out.display()
         );
     }
-    let bar = progress_bar(args.quiet);
+    let bar = progress_bar(quiet);
     let tty = std::io::stderr().is_terminal();
     let start = Instant::now();
     let mut last_line = Instant::now();
@@ -303,7 +344,7 @@ fn run_scene(
             1
         }
         _ => {
-            if !args.quiet {
+            if !quiet {
                 let density = match summary.max_density_deviation {
                     Some(dev) => format!("max |ρ−ρ0|/ρ0 = {dev:.4}"),
                     None => format!(

@@ -2,15 +2,18 @@
 //! offsets, probe series, frame log) in one file, written atomically, so a run killed at any
 //! moment keeps the previous checkpoint and `sluice run --resume DIR` continues bitwise-identically.
 //!
-//! Layout: `SLUICECK` magic, u64 length of a JSON header, the header, then the particle arrays as
-//! little-endian 32-bit values in the core's (cell-sorted) order.
+//! Layout: `SLUICECK` magic, u64 length of a JSON header, the header, then one record per
+//! particle (`core::record`, little-endian 32-bit words) in the core's (cell-sorted) order. A
+//! run split across ranks writes one file per rank (`checkpoint_rK.bin`) with the particles
+//! that rank owns and the slabs' cuts, and resumes on the same rank count.
 
 use super::export::ExportLog;
 use super::files::write_atomic;
-use crate::core::particles::Kind;
-use crate::core::vector::{Mat, Vect};
-use crate::sim::sets::ActiveScene;
+use crate::core::record::record_len;
+use crate::core::vector::Vect;
+use crate::parallel::Decomposition;
 use crate::sim::probes::{Probe, ProbeClock, ProbeSeries};
+use crate::sim::sets::ActiveScene;
 use crate::sim::state::{SimClock, SphState};
 use bevy::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -35,19 +38,44 @@ struct Header {
     frames: Vec<(f64, String)>,
     next_frame: f64,
     particles: usize,
+    /// A split run's rank: this file holds the particles it owns, and the slabs' cuts.
+    #[serde(default)]
+    split: Option<SplitPart>,
 }
 
-fn put(out: &mut Vec<u8>, v: f32) {
-    out.extend_from_slice(&v.to_le_bytes());
+#[derive(Serialize, Deserialize, Clone, Debug)]
+struct SplitPart {
+    rank: usize,
+    ranks: usize,
+    cuts: Vec<usize>,
 }
 
-/// Writes the app's state to `dir/checkpoint.bin` (atomically).
+const VERSION: u32 = 3;
+
+/// The checkpoint file of `rank` of a run split across ranks (each writes its own), or of the
+/// whole run.
+pub fn file_name(rank: Option<usize>) -> String {
+    match rank {
+        Some(r) => format!("checkpoint_r{r}.bin"),
+        None => FILE.to_string(),
+    }
+}
+
+/// Whether `name` is a checkpoint file a run writes (whole or per rank).
+pub fn is_checkpoint_file(name: &str) -> bool {
+    name == FILE || (name.starts_with("checkpoint_r") && name.ends_with(".bin"))
+}
+
+/// Writes the app's state to its checkpoint file in `dir` (atomically): `checkpoint.bin`, or
+/// each rank's `checkpoint_rK.bin` in a split run.
 pub fn write<const D: usize>(world: &mut World, dir: &Path) -> std::io::Result<()> {
-    write_atomic(&dir.join(FILE), &encode::<D>(world)?)
+    let rank = world.get_resource::<Decomposition>().map(|d| d.rank());
+    write_atomic(&dir.join(file_name(rank)), &encode::<D>(world)?)
 }
 
 /// The app's state as checkpoint bytes (the sandbox keeps them in memory to carry a running
-/// simulation across a rebuild of its schedule).
+/// simulation across a rebuild of its schedule). The particles are whole records
+/// (`core::record`), in the core's order; a split run's rank saves the ones it owns.
 pub fn encode<const D: usize>(world: &mut World) -> std::io::Result<Vec<u8>> {
     let mut q = world.query::<(&Probe, &ProbeSeries)>();
     let probes = q
@@ -55,12 +83,18 @@ pub fn encode<const D: usize>(world: &mut World) -> std::io::Result<Vec<u8>> {
         .map(|(p, s)| (p.spec.name().to_owned(), s.times.clone(), s.rows.clone()))
         .collect();
     let st = world.resource::<SphState<D>>();
+    let split = world.get_resource::<Decomposition>();
     let log = world
         .get_resource::<ExportLog>()
         .cloned()
         .unwrap_or_default();
+    let p = &st.particles;
+    let mut words = Vec::with_capacity(p.len() * record_len(D));
+    for i in (0..p.len()).filter(|&i| split.is_none_or(|d| d.owns(i))) {
+        p.write_record(i, &mut words);
+    }
     let header = Header {
-        version: 2,
+        version: VERSION,
         dimension: D,
         scene: crate::scene::to_ron(&world.resource::<ActiveScene>().0),
         clock: world.resource::<SimClock>().clone(),
@@ -70,34 +104,20 @@ pub fn encode<const D: usize>(world: &mut World) -> std::io::Result<Vec<u8>> {
         probes,
         frames: log.frames,
         next_frame: log.next_frame,
-        particles: st.particles.len(),
+        particles: words.len() / record_len(D),
+        split: split.map(|d| SplitPart {
+            rank: d.rank(),
+            ranks: d.comm.size(),
+            cuts: d.slabs.cuts.clone(),
+        }),
     };
     let json = serde_json::to_vec(&header).map_err(std::io::Error::other)?;
-    let p = &st.particles;
-    let mut out = Vec::with_capacity(json.len() + p.len() * (16 + 4 * D * (4 + D)) * 4);
+    let mut out = Vec::with_capacity(16 + json.len() + 4 * words.len());
     out.extend_from_slice(MAGIC);
     out.extend_from_slice(&(json.len() as u64).to_le_bytes());
     out.extend_from_slice(&json);
-    for i in 0..p.len() {
-        for v in [p.pos[i], p.vel[i], p.acc[i], p.acc_prior[i]] {
-            v.0.iter().for_each(|&x| put(&mut out, x));
-        }
-        for x in [
-            p.rho[i], p.pressure[i], p.c[i], p.energy[i], p.mass[i], p.drho[i], p.energy_rate[i], p.h[i], p.omega[i],
-        ] {
-            put(&mut out, x);
-        }
-        p.correction[i]
-            .0
-            .iter()
-            .flatten()
-            .for_each(|&x| put(&mut out, x));
-        let kind: i32 = match p.kind[i] {
-            Kind::Fluid => -1,
-            Kind::Boundary(o) => o as i32,
-        };
-        out.extend_from_slice(&kind.to_le_bytes());
-        out.extend_from_slice(&p.id[i].to_le_bytes());
+    for w in words {
+        out.extend_from_slice(&w.to_bits().to_le_bytes());
     }
     Ok(out)
 }
@@ -109,11 +129,39 @@ pub struct Checkpoint {
     data: Vec<u8>,
 }
 
-/// Reads `dir/checkpoint.bin`.
-pub fn read(dir: &Path) -> Result<Checkpoint, String> {
-    let path = dir.join(FILE);
-    let bytes = std::fs::read(&path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
-    decode(bytes, &path)
+/// Reads the checkpoint in `dir`: the whole run's, or rank `which.0`'s of a run split across
+/// `which.1` ranks (refused if it was written by another rank count).
+pub fn read(dir: &Path, which: Option<(usize, usize)>) -> Result<Checkpoint, String> {
+    let path = dir.join(file_name(which.map(|w| w.0)));
+    let bytes = std::fs::read(&path).map_err(|e| {
+        let hint = match which {
+            Some((_, n)) if dir.join(FILE).exists() => format!(
+                " ({} holds a checkpoint of a run that was not split; resume it without mpirun, \
+                 not on {n} ranks)",
+                dir.display()
+            ),
+            None if dir.join(file_name(Some(0))).exists() => format!(
+                " ({} holds the checkpoints of a split run: resume it under mpirun with as \
+                 many ranks as wrote them)",
+                dir.display()
+            ),
+            _ => String::new(),
+        };
+        format!("cannot read {}: {e}{hint}", path.display())
+    })?;
+    let ck = decode(bytes, &path)?;
+    if let (Some((rank, n)), Some(part)) = (which, &ck.header.split)
+        && (part.ranks != n || part.rank != rank)
+    {
+        return Err(format!(
+            "{} was written by rank {} of {}; this is rank {rank} of {n}: resume on {} ranks",
+            path.display(),
+            part.rank,
+            part.ranks,
+            part.ranks
+        ));
+    }
+    Ok(ck)
 }
 
 /// Checkpoint bytes read back; `path` names their origin in messages.
@@ -128,9 +176,10 @@ pub fn decode(bytes: Vec<u8>, path: &Path) -> Result<Checkpoint, String> {
             .ok_or("truncated checkpoint header")?,
     )
     .map_err(|e| format!("{}: bad checkpoint header: {e}", path.display()))?;
-    if header.version != 2 {
+    if header.version != VERSION {
         return Err(format!(
-            "{}: checkpoint format {} (this build reads format 2, which adds smoothing lengths)",
+            "{}: checkpoint format {} (this build reads format {VERSION}: whole particle records, \
+             split runs per rank)",
             path.display(),
             header.version
         ));
@@ -148,70 +197,61 @@ impl Checkpoint {
     pub fn restore<const D: usize>(self, world: &mut World) -> Result<(), String> {
         let h = self.header;
         let n = h.particles;
-        let per = 4 * (4 * D + 9 + D * D + 2);
-        if h.dimension != D || self.data.len() != n * per {
+        let len = record_len(D);
+        if h.dimension != D || self.data.len() != 4 * n * len {
             return Err(format!(
                 "checkpoint holds {} bytes of particle data, expected {}",
                 self.data.len(),
-                n * per
+                4 * n * len
             ));
         }
-        let mut at = 0usize;
-        let mut f = || {
-            let v = f32::from_le_bytes(self.data[at..at + 4].try_into().expect("4 bytes"));
-            at += 4;
-            v
-        };
-        let mut st = world.resource_mut::<SphState<D>>();
-        if st.particles.len() != n {
-            return Err(format!(
-                "the scene builds {} particles, the checkpoint holds {n}",
-                st.particles.len()
-            ));
+        let words: Vec<f32> = self
+            .data
+            .chunks_exact(4)
+            .map(|b| f32::from_bits(u32::from_le_bytes(b.try_into().expect("4 bytes"))))
+            .collect();
+        let mut p = crate::core::particles::Particles::<D>::default();
+        for rec in words.chunks(len) {
+            p.push_record(rec);
         }
-        let mut p = std::mem::take(&mut st.particles);
-        // Wall normals are geometry, not state: carried over by particle id.
-        let mut normal_of_id = vec![Vect::<D>::ZERO; n];
-        for (k, &id) in p.id.iter().enumerate() {
-            normal_of_id[id as usize] = p.normal[k];
-        }
-        for i in 0..n {
-            let mut vects = [Vect::<D>::ZERO; 4];
-            for v in vects.iter_mut() {
-                for k in 0..D {
-                    v[k] = f();
+        match (h.split, world.contains_resource::<Decomposition>()) {
+            (None, false) => {
+                let mut st = world.resource_mut::<SphState<D>>();
+                if st.particles.len() != n {
+                    return Err(format!(
+                        "the scene builds {} particles, the checkpoint holds {n}",
+                        st.particles.len()
+                    ));
                 }
-            }
-            [p.pos[i], p.vel[i], p.acc[i], p.acc_prior[i]] = vects;
-            p.rho[i] = f();
-            p.pressure[i] = f();
-            p.c[i] = f();
-            p.energy[i] = f();
-            p.mass[i] = f();
-            p.drho[i] = f();
-            p.energy_rate[i] = f();
-            p.h[i] = f();
-            p.omega[i] = f();
-            let mut m = Mat::<D>::ZERO;
-            for row in m.0.iter_mut() {
-                for x in row.iter_mut() {
-                    *x = f();
+                for (k, &id) in p.id.iter().enumerate() {
+                    st.slot_of_id[id as usize] = k as u32;
                 }
+                st.particles = p;
             }
-            p.correction[i] = m;
-            let kind = f().to_bits() as i32;
-            p.kind[i] = if kind < 0 {
-                Kind::Fluid
-            } else {
-                Kind::Boundary(kind as u16)
-            };
-            p.id[i] = f().to_bits();
-            p.normal[i] = normal_of_id[p.id[i] as usize];
+            (Some(part), true) => {
+                // This rank's owned particles and the cuts, no halo: the first step's binning
+                // gathers it, as it would have after the checkpoint (no exchange here, so a
+                // rank whose restore failed leaves no other waiting).
+                world.resource_scope(|world, mut d: Mut<Decomposition>| {
+                    let mut st = world.resource_mut::<SphState<D>>();
+                    crate::parallel::halo::resume_owned(&mut st, &mut d, p, part.cuts);
+                });
+            }
+            (Some(part), false) => {
+                return Err(format!(
+                    "this checkpoint is rank {}'s of a run split across {} ranks; resume it \
+                     under mpirun on {} ranks",
+                    part.rank, part.ranks, part.ranks
+                ));
+            }
+            (None, true) => {
+                return Err(
+                    "this checkpoint is of a run that was not split; resume it without \
+                            mpirun"
+                        .into(),
+                );
+            }
         }
-        for (k, &id) in p.id.iter().enumerate() {
-            st.slot_of_id[id as usize] = k as u32;
-        }
-        st.particles = p;
         // The app may run a different set of effects than the one that saved (the sandbox
         // toggles effects by rebuilding from a checkpoint): what an absent effect wrote goes.
         let effects = world.resource::<ActiveScene>().0.effects.clone();

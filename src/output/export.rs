@@ -3,9 +3,10 @@
 
 use super::files::write_atomic;
 use super::frames;
+use crate::parallel::{Collectives, Decomposition};
 use crate::scene::FrameFormat;
-use crate::sim::sets::{ActiveScene, SphSystems};
 use crate::sim::probes::{Probe, ProbeSeries};
+use crate::sim::sets::{ActiveScene, SphSystems};
 use crate::sim::state::*;
 use bevy::prelude::*;
 use serde::Serialize;
@@ -47,6 +48,7 @@ impl<const D: usize> Plugin for ExportPlugin<D> {
 
 fn write_frame<const D: usize>(
     st: Res<SphState<D>>,
+    split: Option<Res<Decomposition>>,
     clock: Res<SimClock>,
     scene: Res<ActiveScene>,
     settings: Res<ExportSettings>,
@@ -66,24 +68,72 @@ fn write_frame<const D: usize>(
     let t0 = Instant::now();
     let gas = st.scheme.eos.is_gas();
     let k = log.frames.len();
-    let (name, bytes) = match settings.format {
-        FrameFormat::Vtu => (format!("frame_{k:05}.vtu"), frames::vtu(&st.particles, gas)),
-        FrameFormat::Csv => (
-            format!("frame_{k:05}.csv"),
-            frames::csv(&st.particles, gas, clock.time).into_bytes(),
+    // A split run: each rank writes its owned particles as one piece of the frame, and rank 0
+    // the frame's index of pieces (`.pvtu`) and the run's indexes.
+    let (piece, rank, ranks) = match &split {
+        Some(d) => (
+            Some(crate::parallel::gather::owned(&st.particles, d)),
+            d.rank(),
+            d.comm.size(),
         ),
+        None => (None, 0, 1),
     };
-    let result = write_atomic(&settings.dir.join(&name), &bytes).and_then(|_| {
-        log.frames.push((clock.time, name));
+    let particles = piece.as_ref().unwrap_or(&st.particles);
+    let ext = match settings.format {
+        FrameFormat::Vtu => "vtu",
+        FrameFormat::Csv => "csv",
+    };
+    let piece_name = |r: usize| match split {
+        Some(_) => format!("frame_{k:05}_r{r}.{ext}"),
+        None => format!("frame_{k:05}.{ext}"),
+    };
+    let bytes = match settings.format {
+        FrameFormat::Vtu => frames::vtu(particles, gas),
+        FrameFormat::Csv => frames::csv(particles, gas, clock.time).into_bytes(),
+    };
+    let pieces: Vec<String> = (0..ranks).map(piece_name).collect();
+    // The frame as the indexes name it: the one file, or a split VTU frame's `.pvtu`.
+    let frame_name = match (&split, settings.format) {
+        (Some(_), FrameFormat::Vtu) => format!("frame_{k:05}.pvtu"),
+        _ => pieces[0].clone(),
+    };
+    let result = write_atomic(&settings.dir.join(&pieces[rank]), &bytes).and_then(|_| {
+        log.frames.push((clock.time, frame_name.clone()));
+        if rank != 0 {
+            return Ok(());
+        }
         match settings.format {
-            FrameFormat::Vtu => write_atomic(
-                &settings.dir.join("particles.pvd"),
-                frames::pvd(&log.frames).as_bytes(),
-            ),
-            FrameFormat::Csv => write_atomic(
-                &settings.dir.join(frames::CSV_INDEX),
-                frames::csv_index(&log.frames).as_bytes(),
-            ),
+            FrameFormat::Vtu => {
+                if split.is_some() {
+                    write_atomic(
+                        &settings.dir.join(&frame_name),
+                        frames::pvtu(&pieces, gas).as_bytes(),
+                    )?;
+                }
+                write_atomic(
+                    &settings.dir.join("particles.pvd"),
+                    frames::pvd(&log.frames).as_bytes(),
+                )
+            }
+            FrameFormat::Csv => {
+                // Every piece of every frame, by time.
+                let rows: Vec<(f64, String)> = log
+                    .frames
+                    .iter()
+                    .flat_map(|(t, name)| {
+                        (0..ranks).map(move |r| {
+                            (
+                                *t,
+                                name.replace(&format!("_r0.{ext}"), &format!("_r{r}.{ext}")),
+                            )
+                        })
+                    })
+                    .collect();
+                write_atomic(
+                    &settings.dir.join(frames::CSV_INDEX),
+                    frames::csv_index(&rows).as_bytes(),
+                )
+            }
         }
     });
     if let Err(e) = result {
@@ -124,8 +174,28 @@ pub struct Summary {
     pub energy_drift: Option<f64>,
     pub stage_share: std::collections::BTreeMap<String, f64>,
     pub frames: usize,
-    /// Hash of the final particle state (equal hashes: bitwise-identical runs).
+    /// Hash of the final particle state (equal hashes: bitwise-identical runs). A split run
+    /// hashes its particles in id order, so its hash is the same on any rank count.
     pub state_hash: String,
+    /// Ranks the run was split across (1: one process, not split).
+    pub ranks: usize,
+    /// A split run: where its ranks ran and what their exchanges cost.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub split: Option<SplitReport>,
+}
+
+/// What a run split across ranks reports beside its physics.
+#[derive(Serialize, Clone, Debug)]
+pub struct SplitReport {
+    pub ranks_are: String,
+    /// Owned particles per rank at the end.
+    pub particles_per_rank: Vec<u64>,
+    /// Halo copies per rank after the last rebinning.
+    pub halo_particles_per_rank: Vec<u64>,
+    /// Bytes each rank sent in halo exchanges, per advection step.
+    pub halo_bytes_per_step_per_rank: Vec<f64>,
+    pub rebalances: u64,
+    pub migrated_particles: u64,
 }
 
 /// Builds the summary of the app's current state.
@@ -134,7 +204,34 @@ pub fn summary<const D: usize>(world: &World, wall_time_s: f64) -> Summary {
     let clock = world.resource::<SimClock>();
     let status = world.resource::<SimStatus>();
     let scene = &world.resource::<ActiveScene>().0;
-    let p = &st.particles;
+    // A split run reports the whole run: every rank's owned particles and counters.
+    let split = world.get_resource::<Decomposition>();
+    let gathered = split.map(|d| crate::parallel::gather::owned_in_id_order(st, d));
+    let p = gathered.as_ref().unwrap_or(&st.particles);
+    let summed = |x: u64| split.map_or(x, |d| d.comm.gather_u64(x).iter().sum());
+    let split_report = split.map(|d| {
+        let steps = clock.advection_steps.max(1) as f64;
+        SplitReport {
+            ranks_are: d.comm.describe(),
+            particles_per_rank: d
+                .comm
+                .gather_u64((0..st.particles.len()).filter(|&i| d.owns(i)).count() as u64),
+            halo_particles_per_rank: d.comm.gather_u64(d.stats.halo_particles),
+            halo_bytes_per_step_per_rank: d
+                .comm
+                .gather_u64(d.stats.halo_bytes)
+                .iter()
+                .map(|&b| b as f64 / steps)
+                .collect(),
+            rebalances: d.stats.rebalances,
+            migrated_particles: d.comm.gather_u64(d.stats.migrated).iter().sum(),
+        }
+    });
+    let (particle_steps, fluid_particle_steps, wall_put_backs) = (
+        summed(clock.particle_steps),
+        summed(clock.fluid_particle_steps),
+        summed(clock.wall_put_backs),
+    );
     let rho0 = st.scheme.eos.rho0 as f64;
     let max_dev = (0..p.len())
         .filter(|&i| p.kind[i].is_fluid())
@@ -143,7 +240,9 @@ pub fn summary<const D: usize>(world: &World, wall_time_s: f64) -> Summary {
     let density_range = (0..p.len())
         .filter(|&i| p.kind[i].is_fluid())
         .map(|i| p.rho[i] as f64)
-        .fold([f64::INFINITY, f64::NEG_INFINITY], |[lo, hi], r| [lo.min(r), hi.max(r)]);
+        .fold([f64::INFINITY, f64::NEG_INFINITY], |[lo, hi], r| {
+            [lo.min(r), hi.max(r)]
+        });
     let energy = crate::sim::probes::energy(p, &st.scheme);
     let total: f64 = energy.iter().sum();
     let drift = st
@@ -163,10 +262,10 @@ pub fn summary<const D: usize>(world: &World, wall_time_s: f64) -> Summary {
         simulated_time_s: clock.time,
         advection_steps: clock.advection_steps,
         acoustic_steps: clock.acoustic_steps,
-        fluid_particle_steps: clock.fluid_particle_steps,
-        wall_put_backs: clock.wall_put_backs,
+        fluid_particle_steps,
+        wall_put_backs,
         wall_time_s,
-        particle_steps_per_s: clock.particle_steps as f64 / wall_time_s.max(1e-12),
+        particle_steps_per_s: particle_steps as f64 / wall_time_s.max(1e-12),
         wall_s_per_sim_s: wall_time_s / clock.time.max(1e-12),
         max_density_deviation: (!st.scheme.eos.is_gas()).then_some(max_dev),
         density_range,
@@ -181,7 +280,9 @@ pub fn summary<const D: usize>(world: &World, wall_time_s: f64) -> Summary {
             .get_resource::<ExportLog>()
             .map(|l| l.frames.len())
             .unwrap_or(0),
-        state_hash: format!("{:016x}", crate::sim::state::state_hash(st)),
+        state_hash: format!("{:016x}", crate::sim::state::hash_particles(p)),
+        ranks: split.map_or(1, |d| d.comm.size()),
+        split: split_report,
     }
 }
 
@@ -191,6 +292,15 @@ pub fn write_final_outputs<const D: usize>(
     dir: &std::path::Path,
     wall_time_s: f64,
 ) -> std::io::Result<Summary> {
+    // Every rank of a split run builds the summary (its numbers are reduced over the ranks);
+    // rank 0 writes the files, whose contents every rank holds alike.
+    let summary = summary::<D>(world, wall_time_s);
+    if world
+        .get_resource::<Decomposition>()
+        .is_some_and(|d| d.rank() != 0)
+    {
+        return Ok(summary);
+    }
     let mut q = world.query::<(&Probe, &ProbeSeries)>();
     for (probe, series) in q.iter(world) {
         let mut s = format!("time_s,{}\n", series.columns.join(","));
@@ -210,7 +320,6 @@ pub fn write_final_outputs<const D: usize>(
     // `sluice render` knows the geometry.
     let scene = crate::scene::to_ron(&world.resource::<ActiveScene>().0);
     write_atomic(&dir.join(RUN_SCENE), scene.as_bytes())?;
-    let summary = summary::<D>(world, wall_time_s);
     let json = serde_json::to_string_pretty(&summary).expect("summary serialises");
     write_atomic(&dir.join("summary.json"), json.as_bytes())?;
     Ok(summary)

@@ -3,6 +3,21 @@
 use crate::core::particles::{Kind, Particles};
 use std::fmt::Write as _;
 
+/// The point arrays of a frame, in file order: name, VTK type, components.
+fn point_arrays(gas: bool) -> Vec<(&'static str, &'static str, usize)> {
+    let mut a = vec![
+        ("kind", "Int32", 1),
+        ("id", "Int32", 1),
+        ("velocity", "Float32", 3),
+        ("density", "Float32", 1),
+        ("pressure", "Float32", 1),
+    ];
+    if gas {
+        a.push(("internal_energy", "Float32", 1));
+    }
+    a
+}
+
 /// Encodes the particles as a `.vtu` file: points plus point data kind, velocity, density,
 /// pressure (and internal energy for gases). Vertices are one cell per particle.
 pub fn vtu<const D: usize>(p: &Particles<D>, gas: bool) -> Vec<u8> {
@@ -38,13 +53,11 @@ pub fn vtu<const D: usize>(p: &Particles<D>, gas: bool) -> Vec<u8> {
     let connectivity: Vec<u8> = (0..n as i32).flat_map(|i| i.to_le_bytes()).collect();
     let offsets: Vec<u8> = (1..=n as i32).flat_map(|i| i.to_le_bytes()).collect();
     let types: Vec<u8> = vec![1u8; n]; // VTK_VERTEX
-    arrays.push(("kind", "Int32", 1, kind));
-    arrays.push(("id", "Int32", 1, id));
-    arrays.push(("velocity", "Float32", 3, vel));
-    arrays.push(("density", "Float32", 1, rho));
-    arrays.push(("pressure", "Float32", 1, pres));
-    if gas {
-        arrays.push(("internal_energy", "Float32", 1, ener));
+    for ((name, ty, comps), data) in point_arrays(gas)
+        .into_iter()
+        .zip([kind, id, vel, rho, pres, ener])
+    {
+        arrays.push((name, ty, comps, data));
     }
     let mut xml = String::new();
     let mut blobs: Vec<Vec<u8>> = Vec::new();
@@ -87,6 +100,29 @@ pub fn vtu<const D: usize>(p: &Particles<D>, gas: bool) -> Vec<u8> {
     }
     out.extend_from_slice(b"\n</AppendedData>\n</VTKFile>\n");
     out
+}
+
+/// The `.pvtu` of a frame written in pieces (one `.vtu` per rank of a split run): the arrays
+/// each piece holds, declared as [`vtu`] writes them, and the pieces' files. ParaView opens it
+/// as one dataset.
+pub fn pvtu(pieces: &[String], gas: bool) -> String {
+    let mut s = String::from(
+        "<?xml version=\"1.0\"?>\n<VTKFile type=\"PUnstructuredGrid\" version=\"1.0\" \
+         byte_order=\"LittleEndian\" header_type=\"UInt32\">\n<PUnstructuredGrid GhostLevel=\"0\">\n\
+         <PPointData>\n",
+    );
+    for (name, ty, comps) in point_arrays(gas) {
+        let _ = writeln!(
+            s,
+            r#"<PDataArray type="{ty}" Name="{name}" NumberOfComponents="{comps}"/>"#
+        );
+    }
+    s.push_str("</PPointData>\n<PPoints>\n<PDataArray type=\"Float32\" Name=\"Points\" NumberOfComponents=\"3\"/>\n</PPoints>\n");
+    for p in pieces {
+        let _ = writeln!(s, r#"<Piece Source="{p}"/>"#);
+    }
+    s.push_str("</PUnstructuredGrid>\n</VTKFile>\n");
+    s
 }
 
 /// The `.pvd` collection indexing frames by simulated time.

@@ -24,7 +24,10 @@ pub fn frame_index(dir: &Path) -> Result<Vec<(f64, PathBuf)>, String> {
     if let Ok(text) = std::fs::read_to_string(&pvd) {
         for line in text.lines().filter(|l| l.contains("<DataSet")) {
             let (Some(t), Some(f)) = (attribute(line, "timestep"), attribute(line, "file")) else {
-                return Err(format!("{}: a DataSet without timestep or file", pvd.display()));
+                return Err(format!(
+                    "{}: a DataSet without timestep or file",
+                    pvd.display()
+                ));
             };
             let t: f64 = t
                 .parse()
@@ -69,10 +72,27 @@ fn attribute<'a>(line: &'a str, name: &str) -> Option<&'a str> {
     Some(&line[start..start + len])
 }
 
-/// Reads a frame file (`.vtu` as written by `frames::vtu`, or `.csv`).
+/// Reads a frame file (`.vtu` as written by `frames::vtu`, `.csv`, or a split run's `.pvtu`,
+/// whose pieces are read and joined in the order it lists them).
 pub fn read_frame(path: &Path) -> Result<FrameData, String> {
     let bytes = std::fs::read(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
     let what = |m: String| format!("{}: {m}", path.display());
+    if path.extension().is_some_and(|e| e == "pvtu") {
+        let text = String::from_utf8_lossy(&bytes);
+        let dir = path.parent().unwrap_or(Path::new("."));
+        let mut all = FrameData::default();
+        for line in text.lines().filter(|l| l.contains("<Piece")) {
+            let source =
+                attribute(line, "Source").ok_or_else(|| what("a Piece without Source".into()))?;
+            let piece = read_frame(&dir.join(source))?;
+            all.pos.extend(piece.pos);
+            all.vel.extend(piece.vel);
+            all.density.extend(piece.density);
+            all.pressure.extend(piece.pressure);
+            all.owner.extend(piece.owner);
+        }
+        return Ok(all);
+    }
     if path.extension().is_some_and(|e| e == "csv") {
         csv_frame(&String::from_utf8_lossy(&bytes)).map_err(what)
     } else {
@@ -99,10 +119,11 @@ fn csv_frame(text: &str) -> Result<FrameData, String> {
     for (k, line) in lines.enumerate() {
         let cells: Vec<&str> = line.split(',').collect();
         let num = |c: usize| -> Result<f32, String> {
-            cells
-                .get(c)
-                .and_then(|s| s.parse().ok())
-                .ok_or(format!("line {}: bad number in column {}", k + 2, c + 1))
+            cells.get(c).and_then(|s| s.parse().ok()).ok_or(format!(
+                "line {}: bad number in column {}",
+                k + 2,
+                c + 1
+            ))
         };
         f.owner.push(match cells.get(kind) {
             Some(&"fluid") => None,
@@ -155,7 +176,8 @@ fn vtu_frame(bytes: &[u8]) -> Result<FrameData, String> {
             .map(|c| f32::from_le_bytes(c.try_into().unwrap()))
             .collect()
     };
-    let xyz = |v: Vec<f32>| -> Vec<[f32; 3]> { v.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect() };
+    let xyz =
+        |v: Vec<f32>| -> Vec<[f32; 3]> { v.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect() };
     let kinds: Vec<i32> = array("kind")?
         .chunks_exact(4)
         .map(|c| i32::from_le_bytes(c.try_into().unwrap()))

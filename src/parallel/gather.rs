@@ -7,6 +7,13 @@ use crate::core::particles::Particles;
 use crate::core::record::record_len;
 use crate::sim::SphState;
 
+/// This rank's owned particles (its piece of a frame), in array order.
+pub fn owned<const D: usize>(p: &Particles<D>, d: &Decomposition) -> Particles<D> {
+    let mut mine = p.clone();
+    mine.retain(|i| d.owns(i));
+    mine
+}
+
 /// Every rank's owned particles, on every rank, sorted by id.
 pub fn owned_in_id_order<const D: usize>(st: &SphState<D>, d: &Decomposition) -> Particles<D> {
     let p = &st.particles;

@@ -115,10 +115,33 @@ pub fn split<const D: usize>(
         is_halo: vec![],
         stats: HaloStats::default(),
     };
-    gather_halo(st, &mut d);
-    crate::sim::stages::rebuild_lists(st);
-    mark_halo(st, &mut d);
+    regather(st, &mut d);
     Ok(d)
+}
+
+/// A resumed rank: its owned particles and the cuts they were saved under, no halo yet (the
+/// first binning gathers it; until then nothing reads a neighbour).
+pub fn resume_owned<const D: usize>(
+    st: &mut SphState<D>,
+    d: &mut Decomposition,
+    owned: crate::core::particles::Particles<D>,
+    cuts: Vec<usize>,
+) {
+    for (k, &id) in owned.id.iter().enumerate() {
+        st.slot_of_id[id as usize] = k as u32;
+    }
+    st.particles = owned;
+    d.slabs.cuts = cuts;
+    d.is_halo = vec![false; st.particles.len()];
+    d.send_ids.iter_mut().for_each(Vec::clear);
+    d.recv_ids.iter_mut().for_each(Vec::clear);
+}
+
+/// Around owned particles only (a split): gathers the halo, sorts, lists, marks.
+pub fn regather<const D: usize>(st: &mut SphState<D>, d: &mut Decomposition) {
+    gather_halo(st, d);
+    crate::sim::stages::rebuild_lists(st);
+    mark_halo(st, d);
 }
 
 /// Bin, before the sort: drop the halo, wrap, rebalance if the loads drifted past the

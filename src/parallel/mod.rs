@@ -6,7 +6,10 @@
 pub mod comm;
 pub mod gather;
 pub mod halo;
+pub mod launch;
 pub mod loopback;
+#[cfg(feature = "mpi")]
+pub mod mpi;
 pub mod plugin;
 pub mod slabs;
 pub mod threads;

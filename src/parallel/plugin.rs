@@ -7,7 +7,7 @@ use super::halo::{Decomposition, Ranks, mark_halo, migrate_and_gather, refresh, 
 use crate::scene::{Effect, ProbeSpec, SceneSpec};
 use crate::sim::probes::{Probe, ProbeSeries, energy_where, sample_probes};
 use crate::sim::sets::{
-    AcousticSchedule, AcousticSystems, AgreeOnStep, DensitySystems, SphSystems,
+    AcousticSchedule, AcousticSystems, AgreeOnStep, CountedParticles, DensitySystems, SphSystems,
 };
 use crate::sim::stages::{bin_and_list, guard, record_initial_energy};
 use crate::sim::{SimStatus, SphState};
@@ -28,7 +28,8 @@ impl<const D: usize> Plugin for DecompositionPlugin<D> {
             let mut st = app.world_mut().resource_mut::<SphState<D>>();
             split(&mut st, comm.clone()).unwrap_or_else(|e| panic!("{e}"))
         };
-        app.insert_resource(d);
+        let counted = owned_counts(app.world().resource::<SphState<D>>(), &d);
+        app.insert_resource(d).insert_resource(counted);
         let agree = comm.clone();
         app.insert_resource(AgreeOnStep(std::sync::Arc::new(move |dt| {
             agree.min_f64(dt)
@@ -100,8 +101,26 @@ fn migrate<const D: usize>(mut st: ResMut<SphState<D>>, mut d: ResMut<Decomposit
     migrate_and_gather(&mut st, &mut d);
 }
 
-fn mark<const D: usize>(st: Res<SphState<D>>, mut d: ResMut<Decomposition>) {
+fn mark<const D: usize>(
+    st: Res<SphState<D>>,
+    mut d: ResMut<Decomposition>,
+    mut counted: ResMut<CountedParticles>,
+) {
     mark_halo(&st, &mut d);
+    *counted = owned_counts(&st, &d);
+}
+
+/// The particles this rank owns, all and fluid: its share of the work counters.
+fn owned_counts<const D: usize>(st: &SphState<D>, d: &Decomposition) -> CountedParticles {
+    let p = &st.particles;
+    let owned = |i: &usize| d.owns(*i);
+    CountedParticles {
+        all: (0..p.len()).filter(owned).count() as u64,
+        fluid: (0..p.len())
+            .filter(owned)
+            .filter(|&i| p.kind[i].is_fluid())
+            .count() as u64,
+    }
 }
 
 fn refresh_halo<const D: usize>(mut st: ResMut<SphState<D>>, mut d: ResMut<Decomposition>) {
@@ -117,8 +136,16 @@ fn agree_on_status(d: Res<Decomposition>, mut status: ResMut<SimStatus>) {
     }
 }
 
-/// The drift diagnostic's reference: the energy of the owned particles, summed over ranks.
-fn initial_energy_over_ranks<const D: usize>(mut st: ResMut<SphState<D>>, d: Res<Decomposition>) {
+/// The drift diagnostic's reference: the energy of the owned particles, summed over ranks (a
+/// resumed run keeps its original start's, as in one process).
+fn initial_energy_over_ranks<const D: usize>(
+    mut st: ResMut<SphState<D>>,
+    d: Res<Decomposition>,
+    clock: Res<crate::sim::SimClock>,
+) {
+    if clock.advection_steps > 0 {
+        return;
+    }
     let e = energy_where(&st.particles, &st.scheme, |i| d.owns(i));
     st.initial_energy = Some(d.comm.sum_f64(e.iter().sum()));
 }
@@ -130,19 +157,17 @@ fn reduce_probe_samples<const D: usize>(
     st: Res<SphState<D>>,
     d: Res<Decomposition>,
     mut probes: Query<(&Probe, &mut ProbeSeries)>,
-    mut reduced: Local<Vec<(String, usize)>>,
 ) {
     let mut all: Vec<_> = probes.iter_mut().collect();
     // Every rank reduces the probes in the same order.
     all.sort_by(|a, b| a.0.spec.name().cmp(b.0.spec.name()));
     for (probe, series) in all {
-        let name = probe.spec.name().to_string();
-        let done = reduced.iter().find(|r| r.0 == name).map_or(0, |r| r.1);
         // Every rank sampled at the same clock, so all agree on whether a row is new.
-        if series.rows.len() == done {
+        if series.rows.len() == series.settled {
             continue;
         }
         let series = series.into_inner();
+        series.settled = series.rows.len();
         let row = series.rows.last_mut().expect("a new row");
         match &probe.spec {
             ProbeSpec::Pressure { at, .. } | ProbeSpec::WaterHeight { at, .. } => {
@@ -155,10 +180,6 @@ fn reduce_probe_samples<const D: usize>(
                 let [k, u, e] = [k, u, e].map(|x| d.comm.sum_f64(x));
                 *row = vec![k, u, e, k + u + e];
             }
-        }
-        match reduced.iter_mut().find(|r| r.0 == name) {
-            Some(r) => r.1 = series.rows.len(),
-            None => reduced.push((name, series.rows.len())),
         }
     }
 }

@@ -1,21 +1,23 @@
 //! A split run inside one process: one thread per rank, each with its own app on an
-//! in-process [`Loopback`] rank — how the tests (and `--ranks` without mpirun) run the same
+//! in-process [`Loopback`] rank — how the tests and `sluice bench --ranks` run the same
 //! decomposition MPI does.
 
 use super::halo::Ranks;
 use super::loopback::Loopback;
 use crate::scene::SceneSpec;
 use crate::session::headless_app_across;
-use crate::sim::app::{ready, run_schedules_on_this_thread};
+use crate::sim::app::ready;
 use bevy::prelude::*;
 use std::sync::Arc;
 
 /// Runs `drive(&mut app)` on each of `ranks` apps of `scene`, one thread each; returns the
-/// results by rank. Each app runs its schedules on its own thread: a rank waiting at an
-/// exchange must not hold a task-pool thread another rank needs to reach it.
+/// results by rank (each app runs its schedules on its own thread, see `headless_app_across`).
+/// With `threads_per_rank` each rank's pair loops run in a rayon pool of their own that size
+/// (as an MPI process has its own cores); without, all ranks share the global pool.
 pub fn across_threads<T: Send>(
     scene: &SceneSpec,
     ranks: usize,
+    threads_per_rank: Option<usize>,
     drive: impl Fn(&mut App) -> T + Sync,
 ) -> Vec<T> {
     let group = Loopback::group(ranks);
@@ -26,10 +28,19 @@ pub fn across_threads<T: Send>(
                 let scene = scene.clone();
                 let drive = &drive;
                 s.spawn(move || {
-                    let mut app = headless_app_across(scene, None, Some(Ranks(Arc::new(comm))));
-                    run_schedules_on_this_thread(&mut app);
-                    ready(&mut app);
-                    drive(&mut app)
+                    let run = move || {
+                        let mut app = headless_app_across(scene, None, Some(Ranks(Arc::new(comm))));
+                        ready(&mut app);
+                        drive(&mut app)
+                    };
+                    match threads_per_rank {
+                        Some(k) => rayon::ThreadPoolBuilder::new()
+                            .num_threads(k.max(1))
+                            .build()
+                            .expect("a rank's thread pool")
+                            .install(run),
+                        None => run(),
+                    }
                 })
             })
             .collect();

@@ -6,15 +6,22 @@ use bevy::app::PluginsState;
 use bevy::prelude::*;
 
 /// The thread budget shared by rayon (the core's loops) and bevy's task pools: as asked, else
-/// what a Slurm task was allocated (`SLURM_CPUS_PER_TASK`), else every core this process may use.
+/// what a Slurm task was allocated (`SLURM_CPUS_PER_TASK`), else this process's share of the
+/// machine's cores among the MPI processes launched on it, else every core this process may use.
 pub fn thread_budget(threads: Option<usize>) -> usize {
     let slurm = || {
         std::env::var("SLURM_CPUS_PER_TASK")
             .ok()
             .and_then(|s| s.trim().parse::<usize>().ok())
     };
+    // Several MPI processes on one machine share its cores.
+    let mpi_share = || {
+        let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+        crate::parallel::launch::local_size().map(|k| (cores / k.max(1)).max(1))
+    };
     let n = threads
         .or_else(slurm)
+        .or_else(mpi_share)
         .unwrap_or_else(|| {
             std::thread::available_parallelism()
                 .map(|n| n.get())

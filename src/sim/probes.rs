@@ -24,6 +24,9 @@ pub struct ProbeSeries {
     pub columns: Vec<&'static str>,
     pub times: Vec<f64>,
     pub rows: Vec<Vec<f64>>,
+    /// Rows that are the run's final values: a split run reduces each new row over its ranks
+    /// and counts it here; rows restored from a checkpoint already are.
+    pub settled: usize,
 }
 
 impl ProbeSeries {
@@ -262,6 +265,7 @@ pub fn refill_probes(
         if let Some((_, times, rows)) = restored.0.iter().find(|r| r.0 == probe.spec.name()) {
             series.times = times.clone();
             series.rows = rows.clone();
+            series.settled = rows.len();
         }
     }
     commands.remove_resource::<RestoredProbes>();

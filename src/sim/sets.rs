@@ -60,6 +60,14 @@ pub struct SubstepDt(pub f32);
 #[derive(Resource, Clone)]
 pub struct AgreeOnStep(pub std::sync::Arc<dyn Fn(f64) -> f64 + Send + Sync>);
 
+/// The particles this process counts in the work counters (`particle_steps`): a split run's
+/// owned ones, not its halo copies. Absent in one process (all of them).
+#[derive(Resource, Clone, Copy, Debug, Default)]
+pub struct CountedParticles {
+    pub all: u64,
+    pub fluid: u64,
+}
+
 /// Systems of the step run only while the simulation is running.
 pub fn sim_running(status: Res<SimStatus>) -> bool {
     *status == SimStatus::Running

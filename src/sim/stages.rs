@@ -1,7 +1,7 @@
 //! The systems of the core schedule: thin wrappers that time a stage and call the numerical core.
 
 use super::pacing::SubstepPacer;
-use super::sets::{AcousticSchedule, AgreeOnStep, SubstepDt};
+use super::sets::{AcousticSchedule, AgreeOnStep, CountedParticles, SubstepDt};
 use super::state::*;
 use crate::core::grid::{build_neighbours, sort_by_cell, sort_by_cell_anchored};
 use crate::core::integrate;
@@ -104,8 +104,14 @@ pub fn run_acoustic_substeps<const D: usize>(world: &mut World) {
     let dt_adv = dt_adv.min(remaining_time.max(0.0));
     world.resource_mut::<SimClock>().dt_advection = dt_adv;
     let mut used = 0.0f64;
-    let n = world.resource::<SphState<D>>().particles.len() as u64;
-    let n_fluid = world.resource::<SphState<D>>().particles.fluid_count() as u64;
+    // What this process counts as its work: all its particles, or a split run's owned ones.
+    let (n, n_fluid) = match world.get_resource::<CountedParticles>() {
+        Some(c) => (c.all, c.fluid),
+        None => {
+            let p = &world.resource::<SphState<D>>().particles;
+            (p.len() as u64, p.fluid_count() as u64)
+        }
+    };
     let pacer = world.get_resource::<SubstepPacer>().cloned();
     let mut rested = Duration::ZERO;
     while used < dt_adv * (1.0 - 1e-9) {
