@@ -2,6 +2,7 @@
 
 pub mod accuracy;
 pub mod bench;
+pub mod scaling;
 pub mod render;
 pub mod run;
 pub mod seed;

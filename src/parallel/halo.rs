@@ -30,6 +30,11 @@ pub struct HaloStats {
     pub rebalances: u64,
     /// Halo copies held after the last rebinning.
     pub halo_particles: u64,
+    /// Owned fluid particles after the last rebinning (the work the slabs balance).
+    pub fluid_particles: u64,
+    /// Wall seconds inside halo exchanges and migrations: sending, and waiting for the slowest
+    /// rank to arrive (so it measures the imbalance as well as the traffic).
+    pub exchange_s: f64,
 }
 
 /// This rank's decomposition state.
@@ -181,7 +186,10 @@ pub fn migrate_and_gather<const D: usize>(st: &mut SphState<D>, d: &mut Decompos
         }
     }
     st.particles.retain(|i| owner[i] == me);
-    for words in d.comm.exchange(out) {
+    let t0 = std::time::Instant::now();
+    let arrived = d.comm.exchange(out);
+    d.stats.exchange_s += t0.elapsed().as_secs_f64();
+    for words in arrived {
         d.stats.migrated += (words.len() / len) as u64;
         for rec in words.chunks(len) {
             st.particles.push_record(rec);
@@ -203,7 +211,9 @@ fn gather_halo<const D: usize>(st: &mut SphState<D>, d: &mut Decomposition) {
         }
     }
     d.stats.halo_bytes += out.iter().map(|w| 4 * w.len() as u64).sum::<u64>();
+    let t0 = std::time::Instant::now();
     let received = d.comm.exchange(out);
+    d.stats.exchange_s += t0.elapsed().as_secs_f64();
     let mut halo = 0;
     for (from, words) in received.into_iter().enumerate() {
         d.recv_ids[from].clear();
@@ -214,6 +224,9 @@ fn gather_halo<const D: usize>(st: &mut SphState<D>, d: &mut Decomposition) {
         }
     }
     d.stats.halo_particles = halo;
+    d.stats.fluid_particles = (0..st.particles.len() - halo as usize)
+        .filter(|&i| st.particles.kind[i].is_fluid())
+        .count() as u64;
 }
 
 /// Bin, after the sort: which slots hold halo copies.
@@ -241,7 +254,9 @@ pub fn refresh<const D: usize>(st: &mut SphState<D>, d: &mut Decomposition) {
         .collect();
     d.stats.halo_bytes += out.iter().map(|w| 4 * w.len() as u64).sum::<u64>();
     d.stats.refreshes += 1;
+    let t0 = std::time::Instant::now();
     let received = d.comm.exchange(out);
+    d.stats.exchange_s += t0.elapsed().as_secs_f64();
     for (from, words) in received.iter().enumerate() {
         for (rec, &id) in words.chunks(len).zip(&d.recv_ids[from]) {
             let slot = st.slot_of_id[id as usize] as usize;
