@@ -1,13 +1,19 @@
 //! The `sluice` binary.
 
 use clap::Parser;
-use sluice::cli::{Cli, Command, DEFAULT_SCENE, accuracy, bench, render, run, seed, study, validate};
+use sluice::cli::{
+    Cli, Command, DEFAULT_SCENE, accuracy, bench, render, run, seed, study, validate,
+};
 
 fn main() {
     let cli = Cli::parse();
     let code = match cli.command {
         Some(Command::Run(args)) => run::run(&args),
-        Some(Command::Bench(args)) => bench::bench(&args),
+        Some(Command::Bench(args)) => match &args.ranks {
+            // Strong scaling across ranks (it reuses the bench's cases).
+            Some(ranks) => sluice::cli::scaling::bench_scaling(&args, ranks),
+            None => bench::bench(&args),
+        },
         Some(Command::Validate(args)) => validate::validate(&args),
         Some(Command::Study(args)) => study::study(&args),
         Some(Command::Accuracy(args)) => accuracy::accuracy(&args),

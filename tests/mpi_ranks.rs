@@ -6,6 +6,10 @@
 //! and `particles.pvd` pointing at them; the pieces together hold every particle once. A split
 //! run's checkpoints are per rank; `--resume` on the same rank count ends bitwise where the
 //! uninterrupted run ended, and on another rank count is refused with one clear line.
+//! Probes are reduced over ranks: the point probes (pressure, water height, evaluated by the
+//! rank owning the point) and the surge front (a maximum) are bitwise the same files on any rank
+//! count; the energies are sums over owned particles added in another order, held to 1e-12
+//! relative (the rounding bound of a sum of ~10³ terms, n·ε ≈ 10⁻¹³).
 //! Broken once: rank 0 writing the `.pvd` with the pieces instead of the `.pvtu` → "the pvd
 //! names pvtu frames" fails.
 #![cfg(feature = "mpi")]
@@ -78,6 +82,34 @@ fn same_hash_on_1_2_3(scene_file: &str, set: &str, until: &str) {
         hashes.iter().all(|h| *h == hashes[0]),
         "{scene_file}: state hashes on 1, 2, 3 ranks: {hashes:?}"
     );
+    same_probes(&base.join("np1"), &base.join("np3"));
+}
+
+/// Every probe CSV of `b` equals `a`'s: bitwise but for energies (1e-12 relative).
+fn same_probes(a: &Path, b: &Path) {
+    for entry in std::fs::read_dir(a).unwrap().flatten() {
+        let name = entry.file_name().to_string_lossy().into_owned();
+        if !name.starts_with("probe_") {
+            continue;
+        }
+        let (x, y) = (
+            std::fs::read_to_string(a.join(&name)).unwrap(),
+            std::fs::read_to_string(b.join(&name)).unwrap(),
+        );
+        if !x.starts_with("time_s,kinetic_j") {
+            assert_eq!(x, y, "{name} differs between 1 and 3 ranks");
+            continue;
+        }
+        for (lx, ly) in x.lines().zip(y.lines()).skip(1) {
+            for (u, v) in lx.split(',').zip(ly.split(',')) {
+                let (u, v): (f64, f64) = (u.parse().unwrap(), v.parse().unwrap());
+                assert!(
+                    (u - v).abs() <= 1e-12 * u.abs().max(v.abs()).max(1e-300),
+                    "{name}: {u} on 1 rank, {v} on 3"
+                );
+            }
+        }
+    }
 }
 
 /// The pvd names one pvtu per frame; each pvtu's pieces exist and hold every particle once.

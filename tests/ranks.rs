@@ -9,8 +9,12 @@
 //! Also: the ranks partition the particles (each owned once), the slabs rebalance when the
 //! loads drift past the threshold, and moving obstacles (prescribed motion) and a periodic box
 //! (Taylor–Green, wrapping across the slab seam) stay bitwise too.
+//! Probes are the run's, not a rank's: a row of 40 pressure and water-height probes across the
+//! 2D tank (some within a support of a cut, where a neighbour's halo also sees the point) reads
+//! bitwise the same series on 2 and 3 ranks as on one — each point evaluated by its owner.
 //! Broken once: the halo refresh after the kick left out (only the one at the end of the
-//! sub-step) → the 2-rank hash differs from 1 rank's.
+//! sub-step) → the 2-rank hash differs from 1 rank's; the probe reduction summing every rank's
+//! value instead of the owner's → "probe h10 differs on 2 ranks".
 
 mod common;
 
@@ -18,11 +22,13 @@ use bevy::prelude::*;
 use sluice::parallel::gather::state_hash;
 use sluice::parallel::threads::across_threads;
 use sluice::parallel::{Collectives, Decomposition};
-use sluice::scene::SceneSpec;
+use sluice::scene::{ProbeSpec, SceneSpec};
+use sluice::sim::probes::{Probe, ProbeSeries};
 use sluice::sim::{SimClock, SimStatus, SphState};
 
 struct RankRun {
     hash: u64,
+    probes: Vec<(String, Vec<Vec<f64>>)>,
     owned: u64,
     total: usize,
     time: f64,
@@ -49,7 +55,21 @@ fn run<const D: usize>(scene: &SceneSpec, ranks: usize, steps: usize) -> Vec<Ran
             world.resource::<Decomposition>(),
         );
         let owned = (0..st.particles.len()).filter(|&i| d.owns(i)).count() as u64;
+        let mut probes: Vec<(String, Vec<Vec<f64>>)> = app
+            .world_mut()
+            .query::<(&Probe, &ProbeSeries)>()
+            .iter(app.world())
+            .filter(|(p, _)| !matches!(p.spec, ProbeSpec::Energy { .. }))
+            .map(|(p, s)| (p.spec.name().to_string(), s.rows.clone()))
+            .collect();
+        probes.sort_by(|a, b| a.0.cmp(&b.0));
+        let world = app.world();
+        let (st, d) = (
+            world.resource::<SphState<D>>(),
+            world.resource::<Decomposition>(),
+        );
         RankRun {
+            probes,
             hash: state_hash(st, d),
             owned,
             total: d.comm.gather_u64(owned).iter().sum::<u64>() as usize,
@@ -79,6 +99,9 @@ fn same_on_any_rank_count<const D: usize>(scene: SceneSpec, steps: usize) -> Vec
                 "{} ranks (rank {rank}) after {steps} steps differ from one rank",
                 k + 1
             );
+            for (p, q) in r.probes.iter().zip(&runs[0][0].probes) {
+                assert_eq!(p, q, "probe {} differs on {} ranks", p.0, k + 1);
+            }
         }
         if k > 0 {
             assert!(ranks.iter().all(|r| r.halo > 0), "every rank holds a halo");
@@ -90,7 +113,20 @@ fn same_on_any_rank_count<const D: usize>(scene: SceneSpec, steps: usize) -> Vec
 
 #[test]
 fn dam_break_against_the_obstacle_2d_is_the_same_on_2_and_3_ranks() {
-    let scene = common::scene("dam_break_obstacle_2d.ron", &["particle_spacing=0.02"]);
+    let mut scene = common::scene("dam_break_obstacle_2d.ron", &["particle_spacing=0.02"]);
+    for k in 0..40 {
+        let x = 0.02 * k as f64 + 0.01;
+        scene.probes.push(ProbeSpec::Pressure {
+            name: format!("p{k}"),
+            at: vec![x, 0.05],
+            reference: None,
+        });
+        scene.probes.push(ProbeSpec::WaterHeight {
+            name: format!("h{k}"),
+            at: vec![x],
+            reference: None,
+        });
+    }
     let runs = same_on_any_rank_count::<2>(scene, 200);
     // The column spreads to the right: the slabs cut at the start no longer balance.
     for (k, ranks) in runs.iter().enumerate().skip(1) {

@@ -61,7 +61,7 @@ pub struct Record {
 
 /// How long a case runs.
 #[derive(Clone, Copy, Debug)]
-enum Length {
+pub(super) enum Length {
     /// A fixed number of advection steps (throughput).
     Steps,
     /// At most this many advection steps after one warm-up step (large cases).
@@ -76,7 +76,7 @@ const MM_TABLE: &str = include_str!("../../tests/data/mm1952_surge_front.csv");
 
 /// The seed's 3D case at the paper's spacing: run only if the memory measured at the next
 /// coarser spacing says it fits, else extrapolated from it.
-const SEED_3D_PAPER: &str = "seed_3d_dx0.002";
+pub(super) const SEED_3D_PAPER: &str = "seed_3d_dx0.002";
 
 /// Resident set size of this process [bytes] (Linux; None elsewhere).
 fn resident_bytes() -> Option<f64> {
@@ -95,7 +95,7 @@ fn available_bytes() -> Option<f64> {
 }
 
 /// (name, scene file, overrides, length)
-fn cases() -> Vec<(&'static str, &'static str, Vec<String>, Length)> {
+pub(super) fn cases() -> Vec<(&'static str, &'static str, Vec<String>, Length)> {
     vec![
         (
             "dam_break_2d_100k",
@@ -148,7 +148,7 @@ fn cases() -> Vec<(&'static str, &'static str, Vec<String>, Length)> {
     ]
 }
 
-fn measure(
+pub(super) fn measure(
     name: &str,
     scene: SceneSpec,
     steps: u64,
@@ -297,106 +297,7 @@ fn print_row(r: &Record) {
     );
 }
 
-/// `--ranks`: each throughput case on each rank count, speed-ups against its 1-rank row.
-fn bench_scaling(args: &BenchArgs, ranks: &[usize]) -> i32 {
-    if ranks.is_empty() || ranks.contains(&0) {
-        eprintln!("error: --ranks takes rank counts of at least 1, e.g. --ranks 1,2");
-        return 2;
-    }
-    let mut ranks = ranks.to_vec();
-    // The speed-up is against one rank, measured in the same run.
-    if !ranks.contains(&1) {
-        ranks.insert(0, 1);
-    }
-    let cores = crate::sim::app::thread_budget(args.threads);
-    let largest = *ranks.iter().max().expect("at least one rank count");
-    let per_rank = (cores / largest).max(1);
-    let mut records = Vec::new();
-    super::scaling::print_header();
-    for (name, file, overrides, length) in cases() {
-        if !matches!(length, Length::Steps)
-            || args.case.as_deref().is_some_and(|c| !name.contains(c))
-        {
-            continue;
-        }
-        let mut scene = match load_scene(file.as_ref(), &overrides) {
-            Ok(s) => s,
-            Err(e) => {
-                eprintln!("error: {e}");
-                return 2;
-            }
-        };
-        scene.end_time = 1e9;
-        let mut rows: Vec<_> = ranks
-            .iter()
-            .map(|&r| super::scaling::measure_split(name, &scene, r, per_rank, args.steps))
-            .collect();
-        super::scaling::relate(&mut rows);
-        rows.iter().for_each(super::scaling::print_row);
-        records.extend(rows);
-    }
-    // The seed's 3D case at the paper's spacing on many one-core ranks, from what was just
-    // measured: the 3D case's one-rank throughput and halo refreshes per sub-step, and the
-    // sub-steps per simulated second of the seed case at a coarse spacing (∝ 1/dx).
-    let mut projection = vec![];
-    let measured_3d = records.iter().find(|r| r.dim == 3 && r.ranks == 1);
-    if let Some(one) = measured_3d {
-        let coarse = "seed_3d_dx0.01";
-        let (_, file, overrides, _) = cases().into_iter().find(|c| c.0 == coarse).unwrap();
-        let (_, _, paper, _) = cases().into_iter().find(|c| c.0 == SEED_3D_PAPER).unwrap();
-        let scene_at = |o: &[String]| load_scene(file.as_ref(), o).expect("the seed's 3D scene");
-        let mut coarse_scene = scene_at(&overrides);
-        coarse_scene.end_time = 1e9;
-        let r = measure(
-            coarse,
-            coarse_scene.clone(),
-            10,
-            Length::FewSteps(10),
-            Some(1),
-        );
-        let substeps = r.steps as f64 / r.simulated_s * coarse_scene.particle_spacing / 0.002;
-        // Refreshes per sub-step as the split 3D case measured them (2 with this scheme).
-        let exchanges = records
-            .iter()
-            .find(|r| r.dim == 3 && r.ranks > 1)
-            .map_or(2.0, |s| s.exchanges_per_substep);
-        let ranks: Vec<usize> = (0..=7).map(|k| 1 << k).collect();
-        projection = super::scaling::project(
-            "seed_3d_dx0.002",
-            &scene_at(&paper),
-            &ranks,
-            one.fluid_particle_steps_per_s,
-            substeps,
-            exchanges,
-        );
-        println!(
-            "\nprojection inputs: {:.2} M fluid particle-steps/s per one-thread rank (measured above), \
-             {substeps:.0} sub-steps per simulated second at dx = 0.002 m (measured at dx = {} m, \
-             ∝ 1/dx), {:.0} MB/s per rank of interconnect (assumed)",
-            one.fluid_particle_steps_per_s / 1e6,
-            coarse_scene.particle_spacing,
-            super::scaling::ASSUMED_BYTES_PER_S_PER_RANK / 1e6
-        );
-        super::scaling::print_projection(&projection);
-    }
-    if let Some(path) = &args.json {
-        let json = serde_json::to_string_pretty(&serde_json::json!({
-            "scaling": records,
-            "projection": projection,
-        }))
-        .expect("records serialise");
-        if let Err(e) = std::fs::write(path, json) {
-            eprintln!("error: cannot write {}: {e}", path.display());
-            return 1;
-        }
-    }
-    0
-}
-
 pub fn bench(args: &BenchArgs) -> i32 {
-    if let Some(ranks) = &args.ranks {
-        return bench_scaling(args, ranks);
-    }
     let mut records: Vec<Record> = Vec::new();
     println!(
         "{:<24} {:>3} {:>9} {:>8} {:>8} {:>8} {:>12} {:>9} {:>6} {:>6} {:>9} {:>8}",

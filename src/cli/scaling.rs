@@ -3,12 +3,113 @@
 //! measured side by side. Ranks are in-process (one thread and its own share of the cores
 //! each, the decomposition MPI runs), with the halo each rank holds and the bytes it sends.
 
+use super::bench::{self, BenchArgs};
 use crate::parallel::threads::across_threads;
 use crate::parallel::{Collectives, Decomposition};
 use crate::scene::SceneSpec;
+use crate::scene::load_scene;
 use crate::sim::SimClock;
 use serde::Serialize;
 use std::time::Instant;
+
+/// `--ranks`: each throughput case on each rank count, speed-ups against its 1-rank row.
+pub fn bench_scaling(args: &BenchArgs, ranks: &[usize]) -> i32 {
+    if ranks.is_empty() || ranks.contains(&0) {
+        eprintln!("error: --ranks takes rank counts of at least 1, e.g. --ranks 1,2");
+        return 2;
+    }
+    let mut ranks = ranks.to_vec();
+    // The speed-up is against one rank, measured in the same run.
+    if !ranks.contains(&1) {
+        ranks.insert(0, 1);
+    }
+    let cores = crate::sim::app::thread_budget(args.threads);
+    let largest = *ranks.iter().max().expect("at least one rank count");
+    let per_rank = (cores / largest).max(1);
+    let mut records = Vec::new();
+    print_header();
+    for (name, file, overrides, length) in bench::cases() {
+        if !matches!(length, bench::Length::Steps)
+            || args.case.as_deref().is_some_and(|c| !name.contains(c))
+        {
+            continue;
+        }
+        let mut scene = match load_scene(file.as_ref(), &overrides) {
+            Ok(s) => s,
+            Err(e) => {
+                eprintln!("error: {e}");
+                return 2;
+            }
+        };
+        scene.end_time = 1e9;
+        let mut rows: Vec<_> = ranks
+            .iter()
+            .map(|&r| measure_split(name, &scene, r, per_rank, args.steps))
+            .collect();
+        relate(&mut rows);
+        rows.iter().for_each(print_row);
+        records.extend(rows);
+    }
+    // The seed's 3D case at the paper's spacing on many one-core ranks, from what was just
+    // measured: the 3D case's one-rank throughput and halo refreshes per sub-step, and the
+    // sub-steps per simulated second of the seed case at a coarse spacing (∝ 1/dx).
+    let mut projection = vec![];
+    let measured_3d = records.iter().find(|r| r.dim == 3 && r.ranks == 1);
+    if let Some(one) = measured_3d {
+        let coarse = "seed_3d_dx0.01";
+        let (_, file, overrides, _) = bench::cases().into_iter().find(|c| c.0 == coarse).unwrap();
+        let (_, _, paper, _) = bench::cases()
+            .into_iter()
+            .find(|c| c.0 == bench::SEED_3D_PAPER)
+            .unwrap();
+        let scene_at = |o: &[String]| load_scene(file.as_ref(), o).expect("the seed's 3D scene");
+        let mut coarse_scene = scene_at(&overrides);
+        coarse_scene.end_time = 1e9;
+        let r = bench::measure(
+            coarse,
+            coarse_scene.clone(),
+            10,
+            bench::Length::FewSteps(10),
+            Some(1),
+        );
+        let substeps = r.steps as f64 / r.simulated_s * coarse_scene.particle_spacing / 0.002;
+        // Refreshes per sub-step as the split 3D case measured them (2 with this scheme).
+        let exchanges = records
+            .iter()
+            .find(|r| r.dim == 3 && r.ranks > 1)
+            .map_or(2.0, |s| s.exchanges_per_substep);
+        let ranks: Vec<usize> = (0..=7).map(|k| 1 << k).collect();
+        projection = project(
+            "seed_3d_dx0.002",
+            &scene_at(&paper),
+            &ranks,
+            one.fluid_particle_steps_per_s,
+            substeps,
+            exchanges,
+        );
+        println!(
+            "\nprojection inputs: {:.2} M fluid particle-steps/s per one-thread rank (measured above), \
+             {substeps:.0} sub-steps per simulated second at dx = 0.002 m (measured at dx = {} m, \
+             ∝ 1/dx), {:.0} MB/s per rank of interconnect (assumed)",
+            one.fluid_particle_steps_per_s / 1e6,
+            coarse_scene.particle_spacing,
+            ASSUMED_BYTES_PER_S_PER_RANK / 1e6
+        );
+        print_projection(&projection);
+    }
+    if let Some(path) = &args.json {
+        let json = serde_json::to_string_pretty(&serde_json::json!({
+            "scaling": records,
+            "projection": projection,
+        }))
+        .expect("records serialise");
+        if let Err(e) = std::fs::write(path, json) {
+            eprintln!("error: cannot write {}: {e}", path.display());
+            return 1;
+        }
+    }
+    0
+}
 
 /// One case on one rank count.
 #[derive(Serialize, Clone, Debug)]
@@ -194,8 +295,7 @@ pub struct Projection {
     pub ranks: usize,
     pub particles: u64,
     /// The busiest rank's owned particles and halo copies (exact: the scene's particles binned
-    /// into the slabs `balanced_cuts` gives), and its fluid ones (owned and halo: the pair
-    /// loops run over both).
+    /// into the slabs `balanced_cuts` gives), and its owned fluid (the pair loops' work).
     pub max_owned: u64,
     pub max_halo: u64,
     pub max_fluid_work: u64,
@@ -250,7 +350,9 @@ pub fn project(
                 let owned_fluid: u64 = fluid[w[0]..w[1]].iter().sum();
                 max_owned = max_owned.max(owned);
                 max_halo = max_halo.max(beside(&all, w));
-                max_work = max_work.max(owned_fluid + beside(&fluid, w));
+                // Halo copies get no neighbour list: the pair loops run over owned fluid only
+                // (the copies' other per-particle work, binning and the kick, is left out).
+                max_work = max_work.max(owned_fluid);
             }
             let compute = substeps_per_sim_s * max_work as f64 / fluid_throughput;
             let transfer =

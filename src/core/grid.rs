@@ -319,6 +319,21 @@ pub fn build_neighbours<const D: usize>(
     adaptive: bool,
     list: &mut NeighbourList<D>,
 ) {
+    build_neighbours_except(particles, grid, kernel, adaptive, &[], list)
+}
+
+/// As [`build_neighbours`], leaving out the lists of the particles `unlisted` marks (by
+/// index; shorter than the particles: the rest are listed). They stay candidates of the
+/// others' lists. A run split across ranks leaves its halo copies unlisted: their values are
+/// their owners', so pair sums for them would be work thrown away.
+pub fn build_neighbours_except<const D: usize>(
+    particles: &Particles<D>,
+    grid: &CellGrid<D>,
+    kernel: &Kernel,
+    adaptive: bool,
+    unlisted: &[bool],
+    list: &mut NeighbourList<D>,
+) {
     let n = particles.len();
     let support = if adaptive {
         grid.cell_size
@@ -367,12 +382,20 @@ pub fn build_neighbours<const D: usize>(
             chunk.pairs.clear();
             chunk.start.push(0);
             for i in c * CHUNK..((c + 1) * CHUNK).min(n) {
-                if particles.kind[i].is_fluid() {
-                    let own = if adaptive { kernel.with_h(h[i]) } else { *kernel };
+                if particles.kind[i].is_fluid() && !unlisted.get(i).copied().unwrap_or(false) {
+                    let own = if adaptive {
+                        kernel.with_h(h[i])
+                    } else {
+                        *kernel
+                    };
                     let push = |j: usize, d: Vect<D>, r2: f32| {
                         let r = r2.sqrt();
                         if adaptive {
-                            let reach = if kind[j].is_fluid() { h[i].max(h[j]) } else { h[i] };
+                            let reach = if kind[j].is_fluid() {
+                                h[i].max(h[j])
+                            } else {
+                                h[i]
+                            };
                             if r >= 2.0 * reach {
                                 return;
                             }

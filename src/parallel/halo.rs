@@ -136,6 +136,7 @@ pub fn resume_owned<const D: usize>(
         st.slot_of_id[id as usize] = k as u32;
     }
     st.particles = owned;
+    st.copies.clear();
     d.slabs.cuts = cuts;
     d.is_halo = vec![false; st.particles.len()];
     d.send_ids.iter_mut().for_each(Vec::clear);
@@ -224,6 +225,7 @@ fn gather_halo<const D: usize>(st: &mut SphState<D>, d: &mut Decomposition) {
         }
     }
     d.stats.halo_particles = halo;
+    st.copies = d.recv_ids.concat();
     d.stats.fluid_particles = (0..st.particles.len() - halo as usize)
         .filter(|&i| st.particles.kind[i].is_fluid())
         .count() as u64;

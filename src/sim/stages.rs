@@ -3,7 +3,7 @@
 use super::pacing::SubstepPacer;
 use super::sets::{AcousticSchedule, AgreeOnStep, CountedParticles, SubstepDt};
 use super::state::*;
-use crate::core::grid::{build_neighbours, sort_by_cell, sort_by_cell_anchored};
+use crate::core::grid::{build_neighbours_except, sort_by_cell, sort_by_cell_anchored};
 use crate::core::integrate;
 use crate::core::rates::{continuity_rates, momentum_rates};
 use crate::core::vector::Vect;
@@ -29,6 +29,7 @@ pub fn new_state<const D: usize>(scene: &SceneSpec) -> SphState<D> {
         slot_of_id: (0..n as u32).collect(),
         dx: derived_numbers(scene).dx,
         lattice_anchor: None,
+        copies: Vec::new(),
         initial_energy: None,
     };
     rebuild_lists(&mut st);
@@ -61,11 +62,19 @@ pub(crate) fn rebin<const D: usize>(st: &mut SphState<D>) {
 
 /// Neighbour lists from the current grid and smoothing lengths.
 pub(crate) fn rebuild_neighbours<const D: usize>(st: &mut SphState<D>) {
-    build_neighbours(
+    let mut unlisted = vec![];
+    if !st.copies.is_empty() {
+        unlisted = vec![false; st.particles.len()];
+        for &id in &st.copies {
+            unlisted[st.slot_of_id[id as usize] as usize] = true;
+        }
+    }
+    build_neighbours_except(
         &st.particles,
         &st.grid,
         &st.scheme.kernel,
         st.scheme.adaptive(),
+        &unlisted,
         &mut st.neighbours,
     );
 }

@@ -25,6 +25,10 @@ pub struct SphState<const D: usize> {
     /// sort). A run split across ranks anchors it, so that each particle's neighbours come in
     /// the same order on any rank (`core::grid::sort_by_cell_anchored`).
     pub lattice_anchor: Option<Vect<D>>,
+    /// Ids of the particles held here as copies of another rank's (a split run's halo): they
+    /// get no neighbour list, so the pair loops skip them; their values are their owners',
+    /// refreshed after each pair pass. Empty in one process.
+    pub copies: Vec<u32>,
     /// Initial total energy, for the drift diagnostic.
     pub initial_energy: Option<f64>,
 }

@@ -4,8 +4,8 @@
 use bevy::ecs::schedule::{ScheduleLabel, Schedules};
 use bevy::prelude::*;
 use sluice::scene::{SceneSpec, load_scene};
-use sluice::sim::{SimStatus, run_headless};
 use sluice::session::headless_app;
+use sluice::sim::{SimStatus, run_headless};
 use std::path::Path;
 
 /// Loads `scenes/<name>` with overrides; panics with the scene error (tests only).
