@@ -98,8 +98,8 @@ fn particle_states_are_written_at_the_cadence_asked_for() {
     );
 }
 
-#[test]
-fn a_solid_moves_at_the_velocity_its_entity_holds() {
+/// The obstacle dam break with prescribed motion on, one step taken.
+fn obstacle_that_may_move() -> App {
     let scene = common::scene(
         "dam_break_obstacle_2d.ron",
         &[
@@ -110,6 +110,12 @@ fn a_solid_moves_at_the_velocity_its_entity_holds() {
     let mut app = headless_app(scene, None);
     sluice::sim::app::ready(&mut app);
     app.update();
+    app
+}
+
+#[test]
+fn a_solid_moves_at_the_velocity_its_entity_holds() {
+    let mut app = obstacle_that_may_move();
     let world = app.world_mut();
     let mut q = world.query::<(&Solid, &mut SolidPose)>();
     let k = {
@@ -142,16 +148,7 @@ fn a_solid_moves_at_the_velocity_its_entity_holds() {
 
 #[test]
 fn writing_a_solids_offset_places_it() {
-    let scene = common::scene(
-        "dam_break_obstacle_2d.ron",
-        &[
-            "particle_spacing=0.02",
-            r#"effects=["Gravity","ObstacleMotion"]"#,
-        ],
-    );
-    let mut app = headless_app(scene, None);
-    sluice::sim::app::ready(&mut app);
-    app.update();
+    let mut app = obstacle_that_may_move();
     let k = 1u16;
     let owned_positions = |app: &App| -> Vec<[f32; 2]> {
         let st = app.world().resource::<SphState<2>>();

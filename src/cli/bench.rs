@@ -78,6 +78,20 @@ const MM_TABLE: &str = include_str!("../../tests/data/mm1952_surge_front.csv");
 /// coarser spacing says it fits, else extrapolated from it.
 pub(super) const SEED_3D_PAPER: &str = "seed_3d_dx0.002";
 
+/// A case's scene: loaded with its overrides; a case of a fixed number of steps gets an end it
+/// never reaches.
+pub(super) fn case_scene(
+    file: &str,
+    overrides: &[String],
+    length: Length,
+) -> Result<SceneSpec, String> {
+    let mut scene = load_scene(file.as_ref(), overrides).map_err(|e| e.to_string())?;
+    if let Length::Steps | Length::FewSteps(_) = length {
+        scene.end_time = 1e9;
+    }
+    Ok(scene)
+}
+
 /// Resident set size of this process [bytes] (Linux; None elsewhere).
 fn resident_bytes() -> Option<f64> {
     let status = std::fs::read_to_string("/proc/self/status").ok()?;
@@ -318,16 +332,13 @@ pub fn bench(args: &BenchArgs) -> i32 {
         if args.case.as_deref().is_some_and(|c| !name.contains(c)) {
             continue;
         }
-        let mut scene = match load_scene(file.as_ref(), &overrides) {
+        let scene = match case_scene(file, &overrides, length) {
             Ok(s) => s,
             Err(e) => {
                 eprintln!("error: {e}");
                 return 2;
             }
         };
-        if let Length::Steps | Length::FewSteps(_) = length {
-            scene.end_time = 1e9;
-        }
         let r = if name == SEED_3D_PAPER {
             // Run it only if the bytes per particle measured at the next coarser spacing,
             // times its particle count, leave a quarter of the available memory free.

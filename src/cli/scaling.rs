@@ -7,7 +7,6 @@ use super::bench::{self, BenchArgs};
 use crate::parallel::threads::across_threads;
 use crate::parallel::{Collectives, Decomposition};
 use crate::scene::SceneSpec;
-use crate::scene::load_scene;
 use crate::sim::SimClock;
 use serde::Serialize;
 use std::time::Instant;
@@ -34,14 +33,13 @@ pub fn bench_scaling(args: &BenchArgs, ranks: &[usize]) -> i32 {
         {
             continue;
         }
-        let mut scene = match load_scene(file.as_ref(), &overrides) {
+        let scene = match bench::case_scene(file, &overrides, length) {
             Ok(s) => s,
             Err(e) => {
                 eprintln!("error: {e}");
                 return 2;
             }
         };
-        scene.end_time = 1e9;
         let mut rows: Vec<_> = ranks
             .iter()
             .map(|&r| measure_split(name, &scene, r, per_rank, args.steps))
@@ -62,9 +60,10 @@ pub fn bench_scaling(args: &BenchArgs, ranks: &[usize]) -> i32 {
             .into_iter()
             .find(|c| c.0 == bench::SEED_3D_PAPER)
             .unwrap();
-        let scene_at = |o: &[String]| load_scene(file.as_ref(), o).expect("the seed's 3D scene");
-        let mut coarse_scene = scene_at(&overrides);
-        coarse_scene.end_time = 1e9;
+        let scene_at = |o: &[String]| {
+            bench::case_scene(file, o, bench::Length::FewSteps(10)).expect("the seed's 3D scene")
+        };
+        let coarse_scene = scene_at(&overrides);
         let r = bench::measure(
             coarse,
             coarse_scene.clone(),
