@@ -253,13 +253,16 @@ fn run_scene(
     let mut end = scene.end_time;
     let name = scene.name.clone();
     let format = scene.output.format;
-    let mut app = headless_app_across(scene, args.threads, ranks);
+    let mut app = headless_app_across(scene, args.threads, ranks.clone());
     let sim = crate::session::sim(app.world());
     sim.add_export(&mut app, out, format);
     crate::sim::app::ready(&mut app);
     if let Some(ck) = resume {
-        if let Err(e) = sim.restore(ck, app.world_mut()) {
+        let restored = sim.restore(ck, app.world_mut());
+        if let Err(e) = &restored {
             eprintln!("error: cannot resume: {e}");
+        }
+        if !agree_all_ok(&ranks, restored.is_err()) {
             return 2;
         }
         // The run continues to where the interrupted one was going, or to --until.
