@@ -8,6 +8,7 @@ use crate::parallel::threads::across_threads;
 use crate::parallel::{Collectives, Decomposition};
 use crate::scene::SceneSpec;
 use crate::sim::SimClock;
+use crate::sim::sets::CountedParticles;
 use serde::Serialize;
 use std::time::Instant;
 
@@ -169,29 +170,28 @@ pub fn measure_split(
         }
         comm.any(false);
         let wall = start.elapsed().as_secs_f64();
-        let c1 = app.world().resource::<SimClock>().clone();
-        let d = app.world().resource::<Decomposition>();
-        let s1 = d.stats;
-        let owned = d.is_halo.iter().filter(|h| !**h).count() as u64;
-        (
+        let c1 = app.world().resource::<SimClock>();
+        let s1 = app.world().resource::<Decomposition>().stats;
+        let owned = *app.world().resource::<CountedParticles>();
+        RankSample {
             wall,
-            c1.particle_steps - c0.particle_steps,
-            c1.advection_steps - c0.advection_steps,
+            particle_steps: c1.particle_steps - c0.particle_steps,
+            fluid_particle_steps: c1.fluid_particle_steps - c0.fluid_particle_steps,
+            advection_steps: c1.advection_steps - c0.advection_steps,
+            acoustic_steps: c1.acoustic_steps - c0.acoustic_steps,
             owned,
-            s1.halo_particles,
-            s1.halo_bytes - s0.halo_bytes,
-            s1.refreshes - s0.refreshes,
-            s1.fluid_particles,
-            (s1.exchange_s - s0.exchange_s) / wall.max(1e-12),
-            c1.acoustic_steps - c0.acoustic_steps,
-            c1.fluid_particle_steps - c0.fluid_particle_steps,
-        )
+            halo: s1.halo_particles,
+            halo_bytes: s1.halo_bytes - s0.halo_bytes,
+            refreshes: s1.refreshes - s0.refreshes,
+            exchange_share: (s1.exchange_s - s0.exchange_s) / wall.max(1e-12),
+        }
     });
-    let wall = rows.iter().map(|r| r.0).fold(0.0, f64::max);
-    let steps_done = rows[0].2.max(1);
-    let owned: Vec<u64> = rows.iter().map(|r| r.3).collect();
-    let halo: Vec<u64> = rows.iter().map(|r| r.4).collect();
+    let wall = rows.iter().map(|r| r.wall).fold(0.0, f64::max);
+    let steps_done = rows[0].advection_steps.max(1);
+    let owned: Vec<u64> = rows.iter().map(|r| r.owned.all).collect();
+    let halo: Vec<u64> = rows.iter().map(|r| r.halo).collect();
     let busiest = (0..ranks).max_by_key(|&k| owned[k]).unwrap_or(0);
+    let sum = |f: fn(&RankSample) -> u64| rows.iter().map(f).sum::<u64>() as f64;
     ScalingRecord {
         case: case.into(),
         dim: scene.dimension,
@@ -200,20 +200,35 @@ pub fn measure_split(
         particles: owned.iter().sum(),
         advection_steps: steps_done,
         wall_s: wall,
-        particle_steps_per_s: rows.iter().map(|r| r.1).sum::<u64>() as f64 / wall,
-        fluid_particle_steps_per_s: rows.iter().map(|r| r.10).sum::<u64>() as f64 / wall,
+        particle_steps_per_s: sum(|r| r.particle_steps) / wall,
+        fluid_particle_steps_per_s: sum(|r| r.fluid_particle_steps) / wall,
         speedup: 1.0,
         efficiency: 1.0,
         halo_fraction: halo[busiest] as f64 / owned[busiest].max(1) as f64,
-        halo_bytes_per_rank_per_step: rows.iter().map(|r| r.5).sum::<u64>() as f64
-            / (ranks as f64 * steps_done as f64),
-        exchanges_per_step: rows[0].6 as f64 / steps_done as f64,
-        exchanges_per_substep: rows[0].6 as f64 / rows[0].9.max(1) as f64,
+        halo_bytes_per_rank_per_step: sum(|r| r.halo_bytes) / (ranks as f64 * steps_done as f64),
+        exchanges_per_step: rows[0].refreshes as f64 / steps_done as f64,
+        exchanges_per_substep: rows[0].refreshes as f64 / rows[0].acoustic_steps.max(1) as f64,
         particles_per_rank: owned,
-        fluid_particles_per_rank: rows.iter().map(|r| r.7).collect(),
+        fluid_particles_per_rank: rows.iter().map(|r| r.owned.fluid).collect(),
         halo_particles_per_rank: halo,
-        exchange_share_per_rank: rows.iter().map(|r| r.8).collect(),
+        exchange_share_per_rank: rows.iter().map(|r| r.exchange_share).collect(),
     }
+}
+
+/// What one rank measured over the timed steps.
+struct RankSample {
+    wall: f64,
+    particle_steps: u64,
+    fluid_particle_steps: u64,
+    advection_steps: u64,
+    acoustic_steps: u64,
+    /// Owned particles (all, fluid) after the last rebinning.
+    owned: CountedParticles,
+    halo: u64,
+    halo_bytes: u64,
+    refreshes: u64,
+    /// Share of the wall time spent in exchanges.
+    exchange_share: f64,
 }
 
 /// Fills speed-up and efficiency against each case's 1-rank row.

@@ -30,8 +30,6 @@ pub struct HaloStats {
     pub rebalances: u64,
     /// Halo copies held after the last rebinning.
     pub halo_particles: u64,
-    /// Owned fluid particles after the last rebinning (the work the slabs balance).
-    pub fluid_particles: u64,
     /// Wall seconds inside halo exchanges and migrations: sending, and waiting for the slowest
     /// rank to arrive (so it measures the imbalance as well as the traffic).
     pub exchange_s: f64,
@@ -226,9 +224,6 @@ fn gather_halo<const D: usize>(st: &mut SphState<D>, d: &mut Decomposition) {
     }
     d.stats.halo_particles = halo;
     st.copies = d.recv_ids.concat();
-    d.stats.fluid_particles = (0..st.particles.len() - halo as usize)
-        .filter(|&i| st.particles.kind[i].is_fluid())
-        .count() as u64;
 }
 
 /// Bin, after the sort: which slots hold halo copies.
