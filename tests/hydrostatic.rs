@@ -1,10 +1,16 @@
 //! Contract: still water stays still. After 1 s in `scenes/hydrostatic_2d.ron` (depth H = 0.5 m),
-//! the pressure at a probe at depth d is within 2% of ρ0·g·d and the largest particle speed is
-//! below 1% of √(gH) (the speed scale of any sloshing the start-up could cause).
-//! In 3D (`scenes/hydrostatic_3d.ron`, a closed tank 0.4 × 0.2 m, 0.3 m deep, dx = 0.02 m) the
-//! bound is issue 13's: mid-depth pressure within 1 % at 1 s and still at 5 s, speed below 1 %
-//! of √(gH) at 5 s. Broken once each (2026-12-15): `wall_pressure: Clamped` → +8.9 % at 1 s;
-//! `pressure_jump: Total` → +14 % at 5 s, speed 1.1 % of √(gH).
+//! the pressure at a probe at depth d is within 1 % of ρ0·g·d (issue 13's bound; it was 2 %) and
+//! the largest particle speed is below 1% of √(gH) (the speed scale of any sloshing the start-up
+//! could cause). In 3D (`scenes/hydrostatic_3d.ron`, a closed tank 0.4 × 0.2 m, 0.3 m deep,
+//! dx = 0.02 m) the bound is issue 13's too: mid-depth pressure within 1 % at 1 s and still at
+//! 5 s, speed below 1 % of √(gH) at 5 s. Broken once each (2026-12-15): `wall_pressure: Clamped`
+//! → +8.9 % at 1 s; `pressure_jump: Total` → +14 % at 5 s, speed 1.1 % of √(gH);
+//! `pressure_gradient: Raw` → 3D +1.08 % at 1 s, 2D −1.00 %.
+//!
+//! The last is the cause named by `still_water_with_the_raw_gradient_is_off_by_the_lattice_moment`:
+//! the SPH gradient of a linear pressure field on the starting lattice is M·∇p, M = 1.0105 (2D)
+//! and 0.9935 (3D) for the cubic spline at h = 1.3 dx (`src/core/lattice_sums.rs`), so with the
+//! raw gradient still water balances gravity at ∇p = ρ0·g/M: −1.04 % in 2D, +0.66 % in 3D.
 
 mod common;
 use sluice::core::integrate::max_speed;
@@ -35,7 +41,7 @@ fn still_water_keeps_hydrostatic_pressure_and_stays_at_rest() {
                 "mid-depth pressure {p:.1} Pa vs rho0 g d = {exact:.1} Pa ({:+.2}%)",
                 100.0 * (p - exact) / exact
             );
-            assert!(((p - exact) / exact).abs() < 0.02);
+            assert!(((p - exact) / exact).abs() < 0.01);
             assert!((*series.times.last().unwrap() - 1.0).abs() < 1e-9);
             checked += 1;
         }
@@ -43,11 +49,8 @@ fn still_water_keeps_hydrostatic_pressure_and_stays_at_rest() {
     assert_eq!(checked, 1);
 }
 
-/// KNOWN FAIL (pinned): the 3D tank holds +1.07 % at 1 s and +1.32 % at 5 s (bound 1 %). What
-/// is left is a uniform offset of ~25 Pa that appears within the first 0.04 s (the lattice start
-/// is not the discrete balance: the kernel's second moment on a cubic lattice at h = 1.3 dx is
-/// 0.9935, and the free surface's truncated support adds the rest); it does not grow beyond
-/// 0.06 %/s. The pinned range makes a fix (or a regression) show.
+/// A uniform drift of the 3D tank's pressure (+0.43 % at 1 s, +0.63 % at 5 s) remains: the
+/// free surface's truncated support, not the interior balance; it is inside the bound.
 #[test]
 fn still_water_3d_keeps_hydrostatic_pressure_for_5_s() {
     let scene = common::scene("hydrostatic_3d.ron", &[]);
@@ -70,11 +73,27 @@ fn still_water_3d_keeps_hydrostatic_pressure_for_5_s() {
     };
     let (e1, e5) = (at(1.0), at(5.0));
     println!("3D: mid-depth pressure error {:+.3} % at 1 s, {:+.3} % at 5 s", 100.0 * e1, 100.0 * e5);
-    for e in [e1, e5] {
-        assert!(
-            e > 0.01 && e < 0.02,
-            "3D still water: {:+.3} % left the pinned known-failure range (1 %, 2 %): if below 1 %, it is fixed — make this a pass",
-            100.0 * e
-        );
+    for (t, e) in [(1, e1), (5, e5)] {
+        assert!(e.abs() < 0.01, "3D still water at {t} s: mid-depth pressure {:+.3} % (bound 1 %)", 100.0 * e);
     }
+}
+
+/// The cause, isolated: the same 2D tank with the seed's raw gradient (`pressure_gradient: Raw`)
+/// holds its mid-depth pressure low by about 1/M − 1 = −1.04 %. Asserted below −0.5 % (half the
+/// predicted lattice error: more than the 0.1 % the normalised run leaves, so the difference is
+/// the normalisation's and not noise).
+#[test]
+fn still_water_with_the_raw_gradient_is_off_by_the_lattice_moment() {
+    let scene = common::scene("hydrostatic_2d.ron", &["pressure_gradient=Raw"]);
+    let exact = 1000.0 * 9.81 * 0.25;
+    let mut app = common::run(scene, Some(1.0), |_| {});
+    let world = app.world_mut();
+    let mut q = world.query::<(&Probe, &ProbeSeries)>();
+    let (_, series) = q
+        .iter(world)
+        .find(|(p, _)| p.spec.name() == "mid_depth")
+        .expect("mid_depth probe");
+    let e = (series.rows.last().unwrap()[0] - exact) / exact;
+    println!("2D, raw gradient: mid-depth pressure {:+.3} % (lattice prediction −1.04 %)", 100.0 * e);
+    assert!(e < -0.005, "raw gradient: {:+.3} %, expected about −1.04 %", 100.0 * e);
 }

@@ -15,12 +15,16 @@
 //! rose to 2.9·10⁻² (2,557,295 put-backs in 8.9·10⁷ particle-steps) and the test failed.
 //!
 //! KNOWN FAIL (pinned: the test asserts these exceed the bound, so a fix shows): the seed's 2D
-//! obstacle scene (2.0e-4), SPHERIC Test 2 (5.8e-5) and Lobovský (1.2e-5). In the obstacle dam
+//! obstacle scene (2.0e-4), SPHERIC Test 2 (5.7e-5) and Lobovský (1.27e-5). In the obstacle dam
 //! break every put-back is at the block's two top corners (measured with a debug print in the
 //! H/dx = 50 hard case: 1304 of 1304 within a spacing of (0.4, 0.066) or (0.433, 0.066)), at a
 //! median depth of 10⁻⁴ dx and at most 0.006 dx: liquid turning round a sharp convex corner,
 //! where the nearest wall particle is dx/√2 away and the corner's quadrant has none, grazes the
-//! faces' extension. Corner-aware wall normals would be the fix; not done.
+//! faces' extension. Corner-aware wall normals would be the fix; not done. Lobovský's tank has no
+//! block: its put-backs (the same debug print over the whole run, 57,159) sit on the far wall up
+//! to the run-up's height and on the floor beside it (x > 1.58 m), median depth 3.5·10⁻⁷ m
+//! (10⁻⁴ dx), deepest 0.006 dx — particles left exactly on a face by a first put-back and
+//! caught again each time they graze it.
 
 mod common;
 use sluice::sim::SimClock;

@@ -5,7 +5,7 @@
 //!    (0.9087 for Sod's states, worked by hand in `src/core/riemann.rs`'s unit test).
 //! 2. Both seed scenes run the paper's scheme by default: the Riemann pair scheme with full
 //!    dissipation (eq. 14, no limiter) and `Roe`, kernel gradient correction in continuity, the
-//!    cubic spline (eq. 6), the paper's H = 0.4 m, water and μ = 0.001 Pa·s.
+//!    momentum equation (12) as printed (`pressure_gradient: Raw`), the cubic spline (eq. 6), the paper's H = 0.4 m, water and μ = 0.001 Pa·s.
 //! 3. A column that starts in hydrostatic balance keeps it: after the first advection steps the
 //!    pressure of the fluid at the foot of the column (lowest lattice row, within 0.05 m of the
 //!    upstream wall, which the release wave from the column's face — travelling at c0 from
@@ -70,6 +70,8 @@ fn seed_scenes_run_the_papers_scheme() {
             "{}",
             s.name
         );
+        // Eq. (12) as printed: the kernel gradient not normalised by its lattice moment.
+        assert_eq!(s.pressure_gradient, sluice::scene::PressureGradient::Raw, "{}", s.name);
         assert_eq!(s.kernel, KernelKind::CubicSpline, "{}", s.name);
         assert!(s.effects.contains(&Effect::KernelCorrection), "{}", s.name);
         assert!(s.effects.contains(&Effect::Viscosity), "{}", s.name);

@@ -48,14 +48,13 @@ fn martin_moyce_surge_front() {
 
 #[test]
 fn buchner_far_wall_pressure() {
-    // KNOWN FAIL at dx = 0.015 m: the averaged load's RMS is 0.26 (tolerance 0.25) and the mean
-    // run-up load 0.13 low (0.1). The front now arrives on time (0.17 late, within 0.2) since the
-    // walls no longer pull liquid in tension onto them; the full-resolution run's load is in
-    // docs/accuracy.md. Cause of the low quick load not isolated (issue 13's note).
-    check(
-        "buchner",
-        &["RMS of load difference", "mean p/(ρgH) difference"],
-    );
+    // KNOWN FAIL at dx = 0.015 m: the averaged load's RMS is 0.26 (tolerance 0.25). The mean
+    // run-up load passes since the pressure gradient is lattice-normalised (−0.091, was −0.13:
+    // the raw 2D gradient made every pressure read 1 % of itself low). The front arrives 0.17
+    // late (within 0.2). Most of the RMS is the first 0.7 in T after the impact, where the
+    // run-up jet is a few particles thick (issue 13's note); the full-resolution run is in
+    // docs/accuracy.md.
+    check("buchner", &["RMS of load difference"]);
 }
 
 #[test]

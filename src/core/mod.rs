@@ -8,6 +8,7 @@ pub mod grid;
 pub mod integrate;
 pub mod kernel;
 pub mod lattice;
+pub mod lattice_sums;
 pub mod particles;
 pub mod record;
 pub mod periodic;

@@ -221,8 +221,9 @@ impl<'p> GradH<'p> {
     }
 }
 
-/// dv/dt = −(2/ρ_i) Σ_j V_j p* ∇_i W_ij (seed eq. 12) for every fluid particle, from the current
-/// pressures and velocities (the grad-h form of [`GradH`] under an adaptive smoothing length).
+/// dv/dt = −(2/ρ_i) Σ_j V_j p* ∇_i W_ij (seed eq. 12) times `scheme.gradient_scale` (the
+/// lattice normalisation of [`super::scheme::PressureGradient`]) for every fluid particle, from
+/// the current pressures and velocities (the grad-h form of [`GradH`] under an adaptive smoothing length).
 /// Returns the number of pair evaluations.
 pub fn momentum_rates<const D: usize>(
     parts: &mut Particles<D>,
@@ -233,6 +234,7 @@ pub fn momentum_rates<const D: usize>(
     let grad_h = GradH::of(&parts.h, &parts.omega, scheme);
     let normals = &parts.normal;
     let h = scheme.kernel.h;
+    let scale = scheme.gradient_scale;
     gather(&mut parts.acc, &peers, list, Vect::ZERO, |i, me, pairs| {
         let mut force = Vect::ZERO;
         if let Some(g) = &grad_h {
@@ -242,13 +244,13 @@ pub fn momentum_rates<const D: usize>(
                     g.momentum_weight(i, me, &peers[pair.j as usize], pair, g.other_slope(pair));
                 force += pair.unit * (w * star.p_star);
             }
-            return -force;
+            return force * -scale;
         }
         for pair in pairs {
             let (star, _, vol_j) = solve_pair(&peers, normals, scheme, me, pair, h);
             force += pair.unit * (pair.dw * vol_j * star.p_star);
         }
-        force * (-2.0 / me.rho)
+        force * (-2.0 * scale / me.rho)
     })
 }
 
@@ -314,6 +316,7 @@ pub fn energy_rates<const D: usize>(
         ..
     } = parts;
     let h = scheme.kernel.h;
+    let scale = scheme.gradient_scale;
     let alpha_u = scheme.conductivity;
     // Price (2008) eq. 28: de_i += −Σ_j m_j α_u v_u (e_i − e_j) ½(dw_i + dw_j) / ρ̄, with
     // v_u = √(|p_i − p_j|/ρ̄); antisymmetric in i, j, so it moves energy without creating any.
@@ -337,7 +340,7 @@ pub fn energy_rates<const D: usize>(
                     solve_pair(&peers, normals, scheme, me, pair, g.pair_h(i, pair));
                 let dw_j = g.other_slope(pair);
                 let w = g.momentum_weight(i, me, &peers[pair.j as usize], pair, dw_j);
-                sum += w * star.p_star * (rel + half_kick).dot(pair.unit);
+                sum += scale * w * star.p_star * (rel + half_kick).dot(pair.unit);
                 sum += conduction(i, me, pair, 0.5 * (pair.dw + dw_j));
             }
             return sum;
@@ -348,6 +351,6 @@ pub fn energy_rates<const D: usize>(
             sum += vol_j * star.p_star * pair.dw * (rel + half_kick).dot(pair.unit);
             heat += conduction(i, me, pair, pair.dw);
         }
-        2.0 / me.rho * sum + heat
+        2.0 * scale / me.rho * sum + heat
     })
 }

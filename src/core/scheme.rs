@@ -5,6 +5,22 @@ use super::kernel::Kernel;
 use super::periodic::PeriodicBox;
 use super::riemann::{PairScheme, RiemannOptions};
 use super::vector::Vect;
+use serde::{Deserialize, Serialize};
+
+/// How the momentum equation's kernel gradient is normalised.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub enum PressureGradient {
+    /// Divided by the lattice moment ([`super::lattice_sums::lattice_moment`]), so that a
+    /// linear pressure field on the starting lattice has exactly its gradient: still water
+    /// balances gravity at ρ0·g. A constant factor, so momentum stays exactly conserved; in the
+    /// interior the continuity equation's kernel gradient correction B_i is the same 1/M.
+    #[default]
+    LatticeNormalised,
+    /// Eq. (12) of the seed paper as printed: −(2/ρ_i) Σ V_j p* ∇W. Still water then holds its
+    /// pressure gradient off ρ0·g by the lattice moment (−1.0 % in 2D, +0.65 % in 3D for the
+    /// cubic spline at h = 1.3 dx).
+    Raw,
+}
 
 /// Motion of a solid body, as the fluid–wall Riemann state needs it.
 #[derive(Clone, Copy, Debug, Default)]
@@ -47,6 +63,9 @@ pub struct Scheme<const D: usize> {
     pub solids: Vec<SolidMotion<D>>,
     /// Kernel sum of a full lattice, dx^D Σ W (for density summation).
     pub lattice_sigma: f32,
+    /// Factor on every pressure force (and its work in the energy equation): 1/M of the
+    /// starting lattice under [`PressureGradient::LatticeNormalised`], 1 under `Raw`.
+    pub gradient_scale: f32,
     /// The periodic box, when the scene's domain wraps around.
     pub periodic: Option<PeriodicBox<D>>,
     /// η of h_i = η (m_i/ρ_i)^(1/d) when the scene names `AdaptiveSmoothingLength`

@@ -210,6 +210,7 @@ mod tests {
             reference_velocity: 1.0,
             solids: vec![],
             lattice_sigma: 1.0,
+            gradient_scale: 1.0,
             periodic: Some(PeriodicBox {
                 lo: Vect::ZERO,
                 len: Vect::splat(n as f32 * dx),

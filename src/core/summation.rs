@@ -4,28 +4,11 @@
 //! integrating the continuity equation drifts from the particles' actual spacing.
 
 use super::grid::NeighbourList;
-use super::kernel::Kernel;
 use super::particles::{Kind, Particles};
 use super::rates::wall_lift;
 use super::riemann::WallPressure;
 use super::scheme::Scheme;
 use rayon::prelude::*;
-
-/// dx^D Σ_lattice W over a full square/cubic lattice of spacing `dx`: the summation density of a
-/// perfect lattice is ρ0 times this, so dividing by it removes the kernel's discretisation bias.
-pub fn lattice_sigma<const D: usize>(kernel: &Kernel, dx: f32) -> f32 {
-    let n = (kernel.support() / dx).ceil() as i32 + 1;
-    let mut sum = 0.0f64;
-    for idx in super::lattice::lattice_indices([(2 * n + 1) as usize; D]) {
-        let mut r2 = 0.0f32;
-        for i in idx {
-            let k = i as i32 - n;
-            r2 += (k as f32 * dx).powi(2);
-        }
-        sum += kernel.value(r2.sqrt()) as f64;
-    }
-    (sum * (dx as f64).powi(D as i32)) as f32
-}
 
 /// ρ_i ← max(ρ_sum, ρ0) for liquids, ρ_sum for gases (the caller refreshes p and c), where the
 /// wall particles in i's support carry i's own mirrored state, as in the pair loops: a wall

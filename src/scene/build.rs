@@ -7,7 +7,7 @@ use crate::core::lattice::lattice_indices;
 use crate::core::particles::{Kind, Particles};
 use crate::core::periodic::PeriodicBox;
 use crate::core::scheme::{Cfl, Scheme, SolidMotion};
-use crate::core::summation::lattice_sigma;
+use crate::core::lattice_sums::{lattice_moment, lattice_sigma};
 use crate::core::vector::Vect;
 use crate::geometry::SolidShape;
 
@@ -160,6 +160,10 @@ pub fn scheme<const D: usize>(s: &SceneSpec, solids: &[SolidInfo<D>]) -> Scheme<
             })
             .collect(),
         lattice_sigma: lattice_sigma::<D>(&kernel, dr.dx),
+        gradient_scale: match s.pressure_gradient {
+            PressureGradient::LatticeNormalised => 1.0 / lattice_moment::<D>(&kernel, dr.dx),
+            PressureGradient::Raw => 1.0,
+        },
         periodic: periodic_box::<D>(s),
         adaptive_eta: s
             .effects

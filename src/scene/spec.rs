@@ -4,6 +4,7 @@
 use crate::core::eos::EquationOfState;
 use crate::core::kernel::KernelKind;
 use crate::core::riemann::{PairScheme, RiemannOptions};
+pub use crate::core::scheme::PressureGradient;
 use serde::{Deserialize, Serialize};
 
 /// A complete simulation case. (Not called `Scene`: that name is bevy's.)
@@ -34,6 +35,10 @@ pub struct SceneSpec {
     pub scheme: PairScheme,
     #[serde(default)]
     pub riemann: RiemannOptions,
+    /// `LatticeNormalised` (default) or `Raw` (the seed's eq. 12 as printed): see
+    /// [`PressureGradient`].
+    #[serde(default)]
+    pub pressure_gradient: PressureGradient,
     #[serde(default)]
     pub cfl: CflSpec,
     /// The tank: a box whose walls are boundary particles outside it.

@@ -176,7 +176,7 @@ const EQUATIONS: &[(&str, &str, &str, &str)] = &[
     ("(9)", "EOS p = (γ−1)ρe", "`src/core/eos.rs` (`IdealGas`); water uses the weakly compressible `Linear` p = c0²(ρ−ρ0) (the paper prints no liquid EOS or c0)", "`liquids_invert_and_gas_sound_speed_is_textbook`, `tests/sod_shock_tube.rs`"),
     ("(10)", "sound speed c = √(γp/ρ)", "`src/core/eos.rs`", "same"),
     ("(11)", "dρ_a/dt = 2ρ_a Σ_b (u_a − u*)·∇_aW_ab V_b, gradient renormalised", "`src/core/rates.rs` `continuity_rates` with B_a from `src/core/correction.rs` (effect `KernelCorrection`)", "`kernel_correction_reproduces_linear_gradients_in_the_interior`, `tests/seed.rs`"),
-    ("(12)", "du_a/dt = −2 Σ_b (p*/ρ_a) ∇_aW_ab V_b", "`src/core/rates.rs` `momentum_rates`", "`tests/hydrostatic.rs`"),
+    ("(12)", "du_a/dt = −2 Σ_b (p*/ρ_a) ∇_aW_ab V_b", "`src/core/rates.rs` `momentum_rates`; the seed scenes name `pressure_gradient: Raw` (as printed); Sluice's default divides ∇W by its lattice moment (`src/core/lattice_sums.rs`)", "`tests/hydrostatic.rs`"),
     ("(13)", "u* = ½[u_L + u_R + (p_L − p_R)/C_RL]", "`src/core/riemann.rs` `RiemannOptions::solve`", "`equal_states_give_the_state_itself`, `swapping_sides_keeps_p_star_and_mirrors_u_star`"),
     ("(14)", "p* = ½[p_L + p_R + C_RL(u_L − u_R)] (no limiter)", "`src/core/riemann.rs`, `Dissipation::Full`", "same; `tests/seed.rs` (seed scenes use it)"),
     ("(15)", "C_RL = (c_Rρ_R√ρ_R + c_Lρ_L√ρ_L)/(√ρ_R + √ρ_L)", "`src/core/riemann.rs`, `Impedance::Roe`", "`roe_impedance_is_the_seeds_eq_15` (values worked by hand), `tests/seed.rs`"),
