@@ -404,27 +404,24 @@ fn strong_gas_shock_stays_positive() {
 #[test]
 fn disordered_start_relaxes() {
     // The disorder relaxes: at the end no particle moves faster than 5 % of √(gH) = 0.086 m/s.
-    hard_case_with_overshoot::<2>(
+    // Riemann passes every check (energy +0.0008 %) since the jittered block's masses are
+    // matched to its summation density (`core::summation::match_masses_to_density`). Before, it
+    // gained +1.07 % (bound 1 %): density reinitialisation summed the kernel over the disordered
+    // lattice, which reads ~0.5 % high, re-imposed that pressure every step, and the column
+    // expanded. Broken once: the matching removed → +1.07 %, FAIL. A Shepard-normalised sum also
+    // removes the bias but smooths away the impact density that keeps water out of the one-dx
+    // plate (it leaked), so it is not the fix.
+    hard_case::<2>(
         "disordered_start.ron",
         true,
         0.02,
-        1.0,
         |w, v, end| {
             if end {
                 *v = 0.086 - max_fluid_speed::<2>(w);
             }
         },
-        // Classic: energy +3.1 % and speeds still 0.44 m/s at the end; Riemann relaxes to 0.002 m/s.
+        // Classic: energy +2.7 % and speeds still 0.44 m/s at the end; Riemann relaxes to 0.002 m/s.
         &[Check::Energy, Check::Case],
-        // KNOWN FAIL, Riemann: energy +1.07 % (bound 1 %). Density reinitialisation sums the
-        // kernel over the disordered lattice, which reads ~0.5 % high, and re-imposes that
-        // pressure every step: the column expands and its potential energy rises. It showed
-        // once the column kept its hydrostatic start (issue 12): with the old ρ0·V masses the
-        // first reinitialisation dropped the pressure, the column sank (−0.47 %) and masked it
-        // (+0.67 % at most). A Shepard-normalised sum removes the bias but smooths away the
-        // impact density that keeps water out of the one-dx plate (it leaked), so it is not
-        // the fix.
-        &[Check::Energy],
     );
 }
 

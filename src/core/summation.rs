@@ -66,3 +66,54 @@ pub fn reinitialise_density<const D: usize>(
     parts.rho = rho;
     list.pair_count() as u64
 }
+
+/// Σ_j V_j W_ij / σ over fluid and wall neighbours and the particle itself: 1 where the support
+/// is full, about ½ on a flat free surface.
+pub fn support_fill<const D: usize>(
+    parts: &Particles<D>,
+    list: &NeighbourList<D>,
+    scheme: &Scheme<D>,
+) -> Vec<f32> {
+    let kernel = scheme.kernel;
+    let w0 = kernel.value(0.0);
+    (0..parts.len())
+        .into_par_iter()
+        .with_min_len(256)
+        .map(|i| {
+            let vol = |j: usize| parts.mass[j] / parts.rho[j];
+            let mut fill = vol(i) * w0;
+            for pair in list.of(i) {
+                fill += vol(pair.j as usize) * kernel.value(pair.r);
+            }
+            fill / scheme.lattice_sigma
+        })
+        .collect()
+}
+
+/// A particle whose support is at least this full gets its mass matched to its density by
+/// [`match_masses_to_density`]; the free surface (fill ≈ ½ … 0.9) keeps its block share.
+const FULL_SUPPORT_FILL: f32 = 0.97;
+
+/// Masses for a disordered start: each `selected` fluid particle with a full support gets
+/// m_i ← m_i ρ_i/ρ_sum,i (three Jacobi sweeps), so that the summation density of the start
+/// reads the density it was given. On a lattice the block share ρ·V does this by itself; on a
+/// jittered one the kernel sum reads ~0.5 % high (the disorder's positive bias of Σ W), and a
+/// scene that reinitialises its density would re-impose that excess pressure every step and
+/// make the column expand. Particles are left with unequal masses, as their unequal volumes are.
+pub fn match_masses_to_density<const D: usize>(
+    parts: &mut Particles<D>,
+    list: &NeighbourList<D>,
+    scheme: &Scheme<D>,
+    selected: &[bool],
+) {
+    let fill = support_fill(parts, list, scheme);
+    for _ in 0..3 {
+        let mut probe = parts.clone();
+        reinitialise_density(&mut probe, list, scheme);
+        for i in 0..parts.len() {
+            if selected[i] && parts.kind[i].is_fluid() && fill[i] >= FULL_SUPPORT_FILL {
+                parts.mass[i] *= parts.rho[i] / probe.rho[i];
+            }
+        }
+    }
+}

@@ -33,7 +33,40 @@ pub fn new_state<const D: usize>(scene: &SceneSpec) -> SphState<D> {
         initial_energy: None,
     };
     rebuild_lists(&mut st);
+    disordered_start_masses(scene, &mut st);
     st
+}
+
+/// A block with `jitter` (a disordered start) gets masses its summation density agrees with
+/// ([`crate::core::summation::match_masses_to_density`]); lattice blocks keep ρ·V (no change).
+fn disordered_start_masses<const D: usize>(scene: &SceneSpec, st: &mut SphState<D>) {
+    let jittered: Vec<_> = scene
+        .fluid_blocks
+        .iter()
+        .filter(|b| b.jitter.unwrap_or(0.0) > 0.0 && !st.scheme.eos.is_gas())
+        .collect();
+    if jittered.is_empty() {
+        return;
+    }
+    let dx = st.dx as f64;
+    let selected: Vec<bool> = (0..st.particles.len())
+        .map(|i| {
+            let x = st.particles.pos[i];
+            jittered.iter().any(|b| {
+                let reach = b.jitter.unwrap_or(0.0) * dx;
+                (0..D).all(|k| {
+                    (x[k] as f64) >= b.min[k] - reach && (x[k] as f64) <= b.max[k] + reach
+                })
+            })
+        })
+        .collect();
+    let SphState {
+        particles,
+        neighbours,
+        scheme,
+        ..
+    } = st;
+    crate::core::summation::match_masses_to_density(particles, neighbours, scheme, &selected);
 }
 
 /// Sort, refresh `slot_of_id`, rebuild neighbour lists. Cells hold the kernel support, or under
