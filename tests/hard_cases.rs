@@ -23,9 +23,9 @@ use bevy::prelude::*;
 use sluice::core::particles::Kind;
 use sluice::scene::SceneSpec;
 use sluice::scene::build::derived_numbers;
+use sluice::session::headless_app;
 use sluice::sim::probes::{Probe, ProbeSeries, energy};
 use sluice::sim::{SimStatus, SphState, run_headless};
-use sluice::session::headless_app;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
 enum Check {
@@ -407,8 +407,8 @@ fn disordered_start_relaxes() {
     // Riemann passes every check (energy +0.0008 %) since the jittered block's masses are
     // matched to its summation density (`core::summation::match_masses_to_density`). Before, it
     // gained +1.07 % (bound 1 %): density reinitialisation summed the kernel over the disordered
-    // lattice, which reads ~0.5 % high, re-imposed that pressure every step, and the column
-    // expanded. Broken once: the matching removed → +1.07 %, FAIL. A Shepard-normalised sum also
+    // lattice, which reads 1.3 % high on average (the next test), re-imposed that pressure every
+    // step, and the column expanded. Broken once: the matching removed → +1.07 %, FAIL. A Shepard-normalised sum also
     // removes the bias but smooths away the impact density that keeps water out of the one-dx
     // plate (it leaked), so it is not the fix.
     hard_case::<2>(
@@ -422,6 +422,71 @@ fn disordered_start_relaxes() {
         },
         // Classic: energy +2.7 % and speeds still 0.44 m/s at the end; Riemann relaxes to 0.002 m/s.
         &[Check::Energy, Check::Case],
+    );
+}
+
+/// The mass matching behind `disordered_start_relaxes`, at the start itself. Over the jittered
+/// block's full-support particles the summation density with block-share masses ρ·V reads
+/// +1.3 % above the density each was given on average (RMS 2.2 %; the disorder's bias of Σ W):
+/// after the matching the mean excess must be below a tenth of that bias (0.13 %) and the RMS at
+/// most half the unmatched one (1.1 %); every free-surface particle keeps its block share ρ·V.
+/// Broken once: the sweeps set to 0 → mean +1.32 %, FAIL.
+#[test]
+fn disordered_start_masses_match_the_summation_density() {
+    use sluice::core::summation::{reinitialise_density, support_fill};
+    let scene = common::scene("hard/disordered_start.ron", &[]);
+    let st = sluice::sim::stages::new_state::<2>(&scene);
+    let share = 0.01f32 * 0.01;
+    // The fill the matching decided on: with every fluid particle at its block share.
+    let mut before = st.particles.clone();
+    for i in 0..before.len() {
+        if before.kind[i] == Kind::Fluid {
+            before.mass[i] = before.rho[i] * share;
+        }
+    }
+    let fill = support_fill(&before, &st.neighbours, &st.scheme);
+    let mut probe = st.particles.clone();
+    reinitialise_density(&mut probe, &st.neighbours, &st.scheme);
+    let (mut excess, mut kept) = (vec![], 0);
+    for i in 0..st.particles.len() {
+        if st.particles.kind[i] != Kind::Fluid {
+            continue;
+        }
+        let rho = st.particles.rho[i];
+        if fill[i] >= 0.97 {
+            excess.push(((probe.rho[i] - rho) / rho) as f64);
+        } else {
+            kept += 1;
+            let vol = st.particles.mass[i] / rho;
+            assert!(
+                (vol - share).abs() < 1e-6 * share,
+                "surface particle {i}: V = {vol}, not its block share {share}"
+            );
+        }
+    }
+    let n = excess.len() as f64;
+    let mean = excess.iter().sum::<f64>() / n;
+    let rms = (excess.iter().map(|e| e * e).sum::<f64>() / n).sqrt();
+    println!(
+        "{} matched: summation excess mean {:+.3} %, RMS {:.3} %; {kept} kept at the surface",
+        excess.len(),
+        100.0 * mean,
+        100.0 * rms
+    );
+    assert!(
+        excess.len() > 1000 && kept > 100,
+        "{} matched, {kept} kept",
+        excess.len()
+    );
+    assert!(
+        mean.abs() < 0.0013,
+        "summation reads {:+.3} % off the start's density on average",
+        100.0 * mean
+    );
+    assert!(
+        rms < 0.011,
+        "summation scatter {:.3} % (unmatched 2.2 %)",
+        100.0 * rms
     );
 }
 

@@ -60,7 +60,10 @@ fn still_water_3d_keeps_hydrostatic_pressure_for_5_s() {
     let vmax = max_speed(&world.resource::<SphState<3>>().particles) as f64;
     let limit = 0.01 * (g * depth_h).sqrt();
     println!("3D: max speed after 5 s: {vmax:.5} m/s (limit {limit:.5})");
-    assert!(vmax < limit, "max speed {vmax} exceeds 1% of sqrt(gH) = {limit}");
+    assert!(
+        vmax < limit,
+        "max speed {vmax} exceeds 1% of sqrt(gH) = {limit}"
+    );
     let mut q = world.query::<(&Probe, &ProbeSeries)>();
     let (_, series) = q
         .iter(world)
@@ -72,9 +75,17 @@ fn still_water_3d_keeps_hydrostatic_pressure_for_5_s() {
         (series.rows[k][0] - exact) / exact
     };
     let (e1, e5) = (at(1.0), at(5.0));
-    println!("3D: mid-depth pressure error {:+.3} % at 1 s, {:+.3} % at 5 s", 100.0 * e1, 100.0 * e5);
+    println!(
+        "3D: mid-depth pressure error {:+.3} % at 1 s, {:+.3} % at 5 s",
+        100.0 * e1,
+        100.0 * e5
+    );
     for (t, e) in [(1, e1), (5, e5)] {
-        assert!(e.abs() < 0.01, "3D still water at {t} s: mid-depth pressure {:+.3} % (bound 1 %)", 100.0 * e);
+        assert!(
+            e.abs() < 0.01,
+            "3D still water at {t} s: mid-depth pressure {:+.3} % (bound 1 %)",
+            100.0 * e
+        );
     }
 }
 
@@ -94,6 +105,13 @@ fn still_water_with_the_raw_gradient_is_off_by_the_lattice_moment() {
         .find(|(p, _)| p.spec.name() == "mid_depth")
         .expect("mid_depth probe");
     let e = (series.rows.last().unwrap()[0] - exact) / exact;
-    println!("2D, raw gradient: mid-depth pressure {:+.3} % (lattice prediction −1.04 %)", 100.0 * e);
-    assert!(e < -0.005, "raw gradient: {:+.3} %, expected about −1.04 %", 100.0 * e);
+    println!(
+        "2D, raw gradient: mid-depth pressure {:+.3} % (lattice prediction −1.04 %)",
+        100.0 * e
+    );
+    assert!(
+        e < -0.005,
+        "raw gradient: {:+.3} %, expected about −1.04 %",
+        100.0 * e
+    );
 }

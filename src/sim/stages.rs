@@ -54,9 +54,8 @@ fn disordered_start_masses<const D: usize>(scene: &SceneSpec, st: &mut SphState<
             let x = st.particles.pos[i];
             jittered.iter().any(|b| {
                 let reach = b.jitter.unwrap_or(0.0) * dx;
-                (0..D).all(|k| {
-                    (x[k] as f64) >= b.min[k] - reach && (x[k] as f64) <= b.max[k] + reach
-                })
+                (0..D)
+                    .all(|k| (x[k] as f64) >= b.min[k] - reach && (x[k] as f64) <= b.max[k] + reach)
             })
         })
         .collect();
@@ -308,7 +307,13 @@ pub fn guard<const D: usize>(
         *status = SimStatus::Failed(format!(
             "guard tripped after advection step {} (t = {:.6} s, stage integrate): particle id {} at {:?} has \
              density {} (ρ0 = {rho0}, runaway bound {bound:.3} relative), pressure {}, velocity {:?}",
-            clock.advection_steps, clock.time, p.id[i], p.pos[i].0, p.rho[i], p.pressure[i], p.vel[i].0
+            clock.advection_steps,
+            clock.time,
+            p.id[i],
+            p.pos[i].0,
+            p.rho[i],
+            p.pressure[i],
+            p.vel[i].0
         ));
     }
     timers.add(Stage::Diagnostics, t0);
