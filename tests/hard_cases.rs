@@ -163,8 +163,8 @@ fn hard_case<const D: usize>(
 /// KNOWN FAIL (pinned, both schemes): the put-back net catches fluid past a face more often than
 /// once per 10⁵ fluid particle-steps in these cases. Measured 2026-12-15 (Riemann, lattice-
 /// normalised gradient): thin_plate 4.6e-3, fast_jet 1.2e-4, spheric_3d_coarse 4.0e-4,
-/// coarse_dam_break 3.9e-4, obstacle_dam_break_3s 9.5e-5 (at the block's top corners); still water, the disordered start,
-/// the moving cylinder and the gas tube need it never. Until issue 13 the check measured
+/// coarse_dam_break 3.9e-4, obstacle_dam_break_3s 9.5e-5 (at the block's top corners); still
+/// water, the disordered start, the moving cylinder and the gas tube need it never. Until issue 13 the check measured
 /// positions after the net and could not see it. Cause: the wall's mirrored state carries the
 /// fluid particle's own pressure, tension included, so liquid in tension beside a face is pulled
 /// onto it (entering wall pairs with p_i⁺ took coarse_dam_break to 0 but made the wall one-sided

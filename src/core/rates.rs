@@ -223,8 +223,8 @@ impl<'p> GradH<'p> {
 
 /// dv/dt = −(2/ρ_i) Σ_j V_j p* ∇_i W_ij (seed eq. 12) times `scheme.gradient_scale` (the
 /// lattice normalisation of [`super::scheme::PressureGradient`]) for every fluid particle, from
-/// the current pressures and velocities (the grad-h form of [`GradH`] under an adaptive smoothing length).
-/// Returns the number of pair evaluations.
+/// the current pressures and velocities (the grad-h form of [`GradH`] under an adaptive
+/// smoothing length). Returns the number of pair evaluations.
 pub fn momentum_rates<const D: usize>(
     parts: &mut Particles<D>,
     list: &NeighbourList<D>,

@@ -97,9 +97,10 @@ const FULL_SUPPORT_FILL: f32 = 0.97;
 /// Masses for a disordered start: each `selected` fluid particle with a full support gets
 /// m_i ← m_i ρ_i/ρ_sum,i (three Jacobi sweeps), so that the summation density of the start
 /// reads the density it was given. On a lattice the block share ρ·V does this by itself; on a
-/// jittered one (±0.1 dx) the kernel sum reads 1.3 % high on average, RMS 2.2 % (the disorder's bias of Σ W), and a
-/// scene that reinitialises its density would re-impose that excess pressure every step and
-/// make the column expand. Particles are left with unequal masses, as their unequal volumes are.
+/// jittered one (±0.1 dx) the kernel sum reads 1.3 % high on average, RMS 2.2 % (the
+/// disorder's bias of Σ W), and a scene that reinitialises its density would re-impose that
+/// excess pressure every step and make the column expand. Particles are left with unequal
+/// masses, as their unequal volumes are.
 pub fn match_masses_to_density<const D: usize>(
     parts: &mut Particles<D>,
     list: &NeighbourList<D>,
