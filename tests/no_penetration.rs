@@ -21,8 +21,9 @@
 //! median depth of 10⁻⁴ dx and at most 0.006 dx: liquid turning round a sharp convex corner,
 //! where the nearest wall particle is dx/√2 away and the corner's quadrant has none, grazes the
 //! faces' extension. Corner-aware wall normals would be the fix; not done. Lobovský's tank has no
-//! block: its put-backs (the same debug print over the whole run, 57,159) sit on the far wall up
-//! to the run-up's height and on the floor beside it (x > 1.58 m), median depth 3.5·10⁻⁷ m
+//! block: of its put-backs (the same debug print over the whole run, 57,159) 96 % sit on the
+//! far wall up to the run-up's height and on the floor beside it (x > 1.55 m), the rest at the
+//! upstream wall's foot where the returning wave arrives; median depth 3.5·10⁻⁷ m
 //! (10⁻⁴ dx), deepest 0.006 dx — particles left exactly on a face by a first put-back and
 //! caught again each time they graze it.
 
