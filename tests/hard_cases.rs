@@ -2,8 +2,8 @@
 //! time and keeps, at every advection step or at the end as marked:
 //! - `Finite`: every particle value finite (every step);
 //! - `NoPenetration`: the walls' physics, not the put-back net behind it, keeps the fluid out:
-//!   the net (`keep_fluid_out_of_solids`, every sub-step) found a fluid particle past a face at
-//!   most once per 10⁵ fluid particle-steps (counted before it acts; the bound of
+//!   the net (`keep_fluid_out_of_solids`, every sub-step) found a fluid particle more than
+//!   `PUT_BACK_DEPTH` = 0.1 dx past a face at most once per 10⁵ fluid particle-steps (counted before it acts; the bound of
 //!   tests/no_penetration.rs). A position check after the net could not fail;
 //! - `NoneLost`: every fluid particle still inside the tank (end): the count is conserved;
 //! - `Density` (liquids): max |ρ−ρ0|/ρ0 ≤ U/c0 (every step). The bound is the water-hammer limit:
@@ -160,23 +160,18 @@ fn hard_case<const D: usize>(
     );
 }
 
-/// KNOWN FAIL (pinned, both schemes): the put-back net catches fluid past a face more often than
-/// once per 10⁵ fluid particle-steps in these cases. Measured 2026-12-15 (Riemann, lattice-
-/// normalised gradient): thin_plate 4.6e-3, fast_jet 1.2e-4, spheric_3d_coarse 4.0e-4,
-/// coarse_dam_break 3.9e-4, obstacle_dam_break_3s 9.5e-5 (at the block's top corners); still
-/// water, the disordered start, the moving cylinder and the gas tube need it never. Until issue 13 the check measured
-/// positions after the net and could not see it. Cause: the wall's mirrored state carries the
-/// fluid particle's own pressure, tension included, so liquid in tension beside a face is pulled
-/// onto it (entering wall pairs with p_i⁺ took coarse_dam_break to 0 but made the wall one-sided
-/// and Classic gained 29 % energy there; the scenes that want no tension name `PressureFloor`);
-/// the one-dx plate relies on the net by design; at convex corners liquid grazes the faces.
-const PUT_BACK_KNOWN: [&str; 5] = [
-    "coarse_dam_break.ron",
-    "thin_plate.ron",
-    "spheric_3d_coarse.ron",
-    "fast_jet.ron",
-    "obstacle_dam_break_3s.ron",
-];
+/// KNOWN FAIL (pinned per scheme): the put-back net catches fluid past a face more often than
+/// once per 10⁵ fluid particle-steps in these cases. Measured 2026-12-17, with the net acting
+/// past `PUT_BACK_DEPTH` = 0.1 dx (src/sim/stages.rs; it acted at the face itself before, and
+/// re-caught particles it had left there — Riemann's rates were then thin_plate 4.6·10⁻³,
+/// fast_jet 1.2·10⁻⁴, spheric_3d_coarse 4.0·10⁻⁴, coarse_dam_break 3.9·10⁻⁴,
+/// obstacle_dam_break_3s 9.5·10⁻⁵). Now: the one-dx plate 1.2·10⁻⁴ (Riemann) and 7.7·10⁻⁵
+/// (Classic) — the net is that plate's defence by design, its single particle row cannot hold a
+/// jet; the coarse SPHERIC box (H/dx = 18) 1.9·10⁻⁵ and 3.8·10⁻⁵, at a box a few spacings
+/// tall; the 20 m/s jet 1.2·10⁻⁵ with Classic only (Riemann 0). coarse_dam_break (Riemann 0,
+/// Classic 6.1·10⁻⁶) and obstacle_dam_break_3s (7.3·10⁻⁷, 2.3·10⁻⁶) pass.
+const PUT_BACK_KNOWN_RIEMANN: [&str; 2] = ["thin_plate.ron", "spheric_3d_coarse.ron"];
+const PUT_BACK_KNOWN_CLASSIC: [&str; 3] = ["thin_plate.ron", "spheric_3d_coarse.ron", "fast_jet.ron"];
 
 /// As `hard_case`, with the density bound raised to `overshoot`·U/c0 (a case that states why),
 /// and `riemann_fails`: checks the Riemann scheme is known to fail, each with its reason where
@@ -207,8 +202,10 @@ fn hard_case_with_overshoot<const D: usize>(
     eprintln!("{file}\n  Riemann: {riemann:?}\n  Classic: {classic:?}");
     let mut riemann_fails = riemann_fails.to_vec();
     let mut classic_fails = classic_fails.to_vec();
-    if PUT_BACK_KNOWN.contains(&file) {
+    if PUT_BACK_KNOWN_RIEMANN.contains(&file) {
         riemann_fails.push(Check::NoPenetration);
+    }
+    if PUT_BACK_KNOWN_CLASSIC.contains(&file) {
         classic_fails.push(Check::NoPenetration);
     }
     riemann_fails.sort();
@@ -337,9 +334,10 @@ fn coarse_dam_break_h_over_dx_10() {
                 *v = probe_max(w, "front") - 1.5;
             }
         },
-        // Classic: compression 10.5 % at the far wall (bound 10 %) since the momentum gradient
-        // is lattice-normalised (2D pressure forces 1 % weaker; issue 13); Riemann 1.9 %.
-        &[Check::Density],
+        // Classic: compression 7.1 %, Riemann 1.9 % (bound 10 %). Classic exceeded it (10.5 %)
+        // while the put-back net acted at the face itself; which particle's compression the
+        // change removed was not isolated (issue 13's note, 2026-12-17).
+        &[],
     );
 }
 

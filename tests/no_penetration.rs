@@ -14,18 +14,18 @@
 //! Broken once (2026-12-15): wall pairs given p_w = 0 in `core/rates.rs` → dam_break_2d's rate
 //! rose to 2.9·10⁻² (2,557,295 put-backs in 8.9·10⁷ particle-steps) and the test failed.
 //!
-//! KNOWN FAIL (pinned: the test asserts these exceed the bound, so a fix shows): the seed's 2D
-//! obstacle scene (2.0e-4), SPHERIC Test 2 (5.7e-5) and Lobovský (1.27e-5). In the obstacle dam
-//! break every put-back is at the block's two top corners (measured with a debug print in the
-//! H/dx = 50 hard case: 1304 of 1304 within a spacing of (0.4, 0.066) or (0.433, 0.066)), at a
-//! median depth of 10⁻⁴ dx and at most 0.006 dx: liquid turning round a sharp convex corner,
-//! where the nearest wall particle is dx/√2 away and the corner's quadrant has none, grazes the
-//! faces' extension. Corner-aware wall normals would be the fix; not done. Lobovský's tank has no
-//! block: of its put-backs (the same debug print over the whole run, 57,159) 96 % sit on the
-//! far wall up to the run-up's height and on the floor beside it (x > 1.55 m), the rest at the
-//! upstream wall's foot where the returning wave arrives; median depth 3.5·10⁻⁷ m
-//! (10⁻⁴ dx), deepest 0.006 dx — particles left exactly on a face by a first put-back and
-//! caught again each time they graze it.
+//! What counts (2026-12-17): the net acts on a particle more than `PUT_BACK_DEPTH` = 0.1 dx past
+//! a face — the graze above, left to the wall's pressure — and `SimClock::deepest_face_crossing`
+//! reports how deep any particle went before it acted (printed here, not asserted: past 0.1 dx
+//! the net caps it, so a bound on it would check the net). Until then the net acted at the face
+//! itself, and three scenes failed this bound: the seed's 2D obstacle case 2.0·10⁻⁴ (every
+//! put-back at the block's two top corners, median depth 10⁻⁴ dx, deepest 0.028 dx in 0.5 s),
+//! SPHERIC Test 2 5.7·10⁻⁵ and Lobovský 1.27·10⁻⁵ (96 % on the far wall and the floor beside
+//! it, median depth 10⁻⁴ dx): a particle put on a face with its normal velocity removed sat at
+//! zero pressure where the wall pushes nothing, and was caught again at each graze. With the
+//! net acting past 0.1 dx the same 0.5 s need it 243, 64 and 7 times (1.1·10⁻⁶, 3.0·10⁻⁶,
+//! 1.3·10⁻⁷), deepest 0.119, 0.146 and 0.103 dx: the wall's pressure turned the grazes back.
+//! Broken once more: `PUT_BACK_DEPTH` = 0 is the old net, and those three scenes fail again.
 
 mod common;
 use sluice::sim::SimClock;
@@ -33,28 +33,17 @@ use sluice::sim::SimClock;
 const MAX_PUT_BACK_RATE: f64 = 1e-5;
 
 fn check(name: &str, overrides: &[&str]) {
-    check_pinned(name, overrides, false)
-}
-
-/// `known_fail`: the scene is pinned as needing the net more often than the bound.
-fn check_pinned(name: &str, overrides: &[&str], known_fail: bool) {
     let scene = common::scene(name, overrides);
     let until = scene.end_time.min(0.5);
     let app = common::run(scene, Some(until), |_| {});
     let clock = app.world().resource::<SimClock>();
     let rate = clock.wall_put_backs as f64 / clock.fluid_particle_steps.max(1) as f64;
     println!(
-        "{name}: {} put-backs in {} fluid particle-steps (rate {rate:.2e}, bound {MAX_PUT_BACK_RATE:.0e})",
-        clock.wall_put_backs, clock.fluid_particle_steps
+        "{name}: {} put-backs in {} fluid particle-steps (rate {rate:.2e}, bound \
+         {MAX_PUT_BACK_RATE:.0e}); deepest past a face {:.3} dx",
+        clock.wall_put_backs, clock.fluid_particle_steps, clock.deepest_face_crossing
     );
     assert!(clock.fluid_particle_steps > 0);
-    if known_fail {
-        assert!(
-            rate > MAX_PUT_BACK_RATE,
-            "{name}: pinned as a known failure but now within the bound ({rate:.2e}): unpin it"
-        );
-        return;
-    }
     assert!(
         rate <= MAX_PUT_BACK_RATE,
         "{name}: the wall physics let fluid past a face {} times in {} fluid particle-steps ({rate:.2e})",
@@ -80,7 +69,7 @@ fn sod_shock_tube_1d_keeps_gas_out_of_walls() {
 
 #[test]
 fn dam_break_obstacle_2d_keeps_fluid_out_of_walls_and_obstacle() {
-    check_pinned("dam_break_obstacle_2d.ron", &[], true);
+    check("dam_break_obstacle_2d.ron", &[]);
 }
 
 #[test]
@@ -90,7 +79,7 @@ fn dam_break_2d_keeps_fluid_out_of_walls() {
 
 #[test]
 fn lobovsky_2d_keeps_fluid_out_of_walls() {
-    check_pinned("lobovsky_2d.ron", &[], true);
+    check("lobovsky_2d.ron", &[]);
 }
 
 #[test]
@@ -100,7 +89,7 @@ fn dambreak_val2d_keeps_fluid_out_of_walls() {
 
 #[test]
 fn spheric_test2_3d_keeps_fluid_out_of_walls_and_box() {
-    check_pinned("spheric_test2_3d.ron", &[], true);
+    check("spheric_test2_3d.ron", &[]);
 }
 
 /// The seed's 3D case at 2 cm (H/dx = 20) rather than its shipped 1 cm: 0.5 s at 1 cm costs

@@ -164,6 +164,9 @@ pub struct Summary {
     pub fluid_particle_steps: u64,
     /// Fluid particles found past a solid face and put back (see `keep_fluid_out_of_solids`).
     pub wall_put_backs: u64,
+    /// The deepest any fluid particle went past a solid face, in particle spacings, before the
+    /// put-back acted (it acts beyond `PUT_BACK_DEPTH`, 0.1).
+    pub deepest_face_crossing: f64,
     pub wall_time_s: f64,
     pub particle_steps_per_s: f64,
     pub wall_s_per_sim_s: f64,
@@ -264,6 +267,9 @@ pub fn summary<const D: usize>(world: &World, wall_time_s: f64) -> Summary {
         acoustic_steps: clock.acoustic_steps,
         fluid_particle_steps,
         wall_put_backs,
+        deepest_face_crossing: split.map_or(clock.deepest_face_crossing as f64, |d| {
+            d.comm.max_f64(clock.deepest_face_crossing as f64)
+        }),
         wall_time_s,
         particle_steps_per_s: particle_steps as f64 / wall_time_s.max(1e-12),
         wall_s_per_sim_s: wall_time_s / clock.time.max(1e-12),

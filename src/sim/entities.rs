@@ -191,8 +191,9 @@ pub fn spawn_entities<const D: usize>(world: &mut World) {
 /// the core's: they differ only when something wrote the entity since the last writeback (the
 /// core's own motion is written back every step), and then the solid is placed there — its
 /// boundary particles shift by the difference before this step's binning. Fluid the solid now
-/// overlaps is put on its nearest face by the walls' put-back (`keep_fluid_out_of_solids`) at
-/// the first sub-step and counted in `wall_put_backs`: a placement is an event, not a motion.
+/// overlaps by more than `PUT_BACK_DEPTH` is put on its nearest face by the walls' put-back
+/// (`keep_fluid_out_of_solids`) at the first sub-step and counted in `wall_put_backs`: a
+/// placement is an event, not a motion.
 pub fn solids_into_core<const D: usize>(
     mut st: ResMut<SphState<D>>,
     solids: Query<(&Solid, &SolidPose)>,

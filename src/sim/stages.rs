@@ -221,50 +221,76 @@ pub fn half_kick_density_half_drift<const D: usize>(
 ) {
     integrate::kick_density(&mut st.particles, 0.5 * dt.0);
     integrate::drift(&mut st.particles, 0.5 * dt.0);
-    clock.wall_put_backs += keep_fluid_out_of_solids(&mut st);
+    let (put_backs, deepest) = keep_fluid_out_of_solids(&mut st);
+    clock.wall_put_backs += put_backs;
+    clock.deepest_face_crossing = clock.deepest_face_crossing.max(deepest);
 }
 
-/// The walls' last line of defence: a fluid particle that has crossed a wall or obstacle face is
-/// put back on the face and loses its velocity into the solid (relative to the solid's motion).
-/// The Riemann wall state normally keeps fluid dx/2 off a face; where a solid is thinner than the
-/// kernel support (a plate one dx thick) its single particle layer cannot, and without this the
-/// water of a dam break streamed through such a plate. A sub-step moves a particle a small
-/// fraction of dx, so it is caught just past the face it crossed, never past a plate's middle.
-/// Returns how many particles it put back (the summary's `wall_put_backs`): a count of the
-/// times the wall physics let fluid through, measured before this net acts.
-pub fn keep_fluid_out_of_solids<const D: usize>(st: &mut SphState<D>) -> u64 {
+/// How far past a solid face, in particle spacings, a fluid particle may go before the put-back
+/// acts. In a dummy-particle wall the face is where the fluid's volume ends, not where the wall's
+/// force begins: the first wall row is dx/2 beyond it, and a particle whose centre grazes the face
+/// still has that row ahead and its pressure acting. A net at the face itself pre-empted that
+/// response — it put the particle on the face with its normal velocity gone, at zero pressure
+/// the wall then pushed nothing, and the next graze caught it again (the seed's 2D obstacle
+/// case: 43,587 put-backs in 0.5 s, median depth 10⁻⁴ dx). 0.1 dx is the graze the wall
+/// physics is expected to absorb (tests/no_penetration.rs), a fifth of the way to a thin plate's
+/// middle. A sub-step moves a particle 0.6·h·U/(c0 + U) ≈ 0.07 dx at the reference speed
+/// U = c0/10 (acoustic CFL 0.6, h = 1.3 dx), so the net still catches it well short of that
+/// middle.
+pub const PUT_BACK_DEPTH: f32 = 0.1;
+
+/// The walls' last line of defence: a fluid particle that has gone more than
+/// [`PUT_BACK_DEPTH`] past a wall or obstacle face is put back on the face and loses its
+/// velocity into the solid (relative to the solid's motion). The Riemann wall state normally
+/// keeps fluid dx/2 off a face; where a solid is thinner than the kernel support (a plate one dx
+/// thick) its single particle layer cannot, and without this the water of a dam break streamed
+/// through such a plate.
+/// Returns how many particles it put back (the summary's `wall_put_backs`: the times the wall
+/// physics let fluid through, counted before this net acts) and the deepest any fluid particle
+/// had gone past a face, in spacings (put back or not).
+pub fn keep_fluid_out_of_solids<const D: usize>(st: &mut SphState<D>) -> (u64, f32) {
     use rayon::prelude::*;
     let SphState {
         particles,
         solids,
         solid_offsets,
         scheme,
+        dx,
         ..
     } = st;
+    let band = PUT_BACK_DEPTH * *dx;
     let (pos, vel, kind) = (&mut particles.pos, &mut particles.vel, &particles.kind);
-    pos.par_iter_mut()
+    let (put_backs, deepest) = pos
+        .par_iter_mut()
         .zip(vel.par_iter_mut())
         .zip(kind.par_iter())
         .with_min_len(1024)
         .map(|((x, v), k)| {
-            if !k.is_fluid() {
-                return 0;
-            }
             let mut put_back = 0u64;
-            for (s, (solid, offset)) in solids.iter().zip(solid_offsets.iter()).enumerate() {
-                if let Some((n, depth)) = solid.push_out(*x, *offset) {
-                    *x += n * depth;
-                    let wall_v = scheme.solids[s].velocity;
-                    let vn = (*v - wall_v).dot(n);
-                    if vn < 0.0 {
-                        *v -= n * vn;
-                    }
-                    put_back = 1;
-                }
+            let mut deepest = 0.0f32;
+            if !k.is_fluid() {
+                return (put_back, deepest);
             }
-            put_back
+            for (s, (solid, offset)) in solids.iter().zip(solid_offsets.iter()).enumerate() {
+                let Some((n, depth)) = solid.push_out(*x, *offset) else {
+                    continue;
+                };
+                deepest = deepest.max(depth);
+                if depth <= band {
+                    continue;
+                }
+                *x += n * depth;
+                let wall_v = scheme.solids[s].velocity;
+                let vn = (*v - wall_v).dot(n);
+                if vn < 0.0 {
+                    *v -= n * vn;
+                }
+                put_back = 1;
+            }
+            (put_back, deepest)
         })
-        .sum()
+        .reduce(|| (0, 0.0), |a, b| (a.0 + b.0, a.1.max(b.1)));
+    (put_backs, deepest / *dx)
 }
 
 /// Advance the clock by the step just taken.

@@ -50,9 +50,14 @@ pub struct SimClock {
     #[serde(default)]
     pub fluid_particle_steps: u64,
     /// How often the last-line put-back ([`crate::sim::stages::keep_fluid_out_of_solids`])
-    /// found a fluid particle past a solid face: the walls' physics failed that many times.
+    /// found a fluid particle more than its `PUT_BACK_DEPTH` past a solid face: the walls'
+    /// physics failed that many times.
     #[serde(default)]
     pub wall_put_backs: u64,
+    /// The deepest any fluid particle has gone past a solid face, in particle spacings, measured
+    /// before the put-back acts (a graze under `PUT_BACK_DEPTH` is left to the wall's pressure).
+    #[serde(default)]
+    pub deepest_face_crossing: f32,
 }
 
 impl SimClock {

@@ -110,18 +110,19 @@ const STUDIES: [StudyPlan; 6] = [
 /// to its section of the report at `report`.
 fn case_table(results: &[CaseResult], report: &str) -> String {
     let mut t = String::from(
-        "| case | particles | dx [m] | wall s | metrics passed | result |\n|---|---|---|---|---|---|\n",
+        "| case | particles | dx [m] | wall s | put-backs per 10⁵ fluid particle-steps | metrics passed | result |\n|---|---|---|---|---|---|---|\n",
     );
     for c in results {
         let passed = c.metrics.iter().filter(|m| m.pass()).count();
         let _ = writeln!(
             t,
-            "| [{}]({report}#{}) | {} | {} | {:.1} | {passed}/{} | {} |",
+            "| [{}]({report}#{}) | {} | {} | {:.1} | {} | {passed}/{} | {} |",
             c.id,
             c.id,
             c.particles,
             c.dx,
             c.wall_s,
+            c.net.per_1e5_text(),
             c.metrics.len(),
             if c.pass() { "pass" } else { "**FAIL**" }
         );

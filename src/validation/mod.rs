@@ -98,10 +98,49 @@ pub struct CaseResult {
     pub dx: f64,
     pub wall_s: f64,
     pub steps: u64,
+    /// How often the walls' put-back net acted, over the fluid particle-steps it watched.
+    pub net: NetCount,
 }
 
 impl CaseResult {
     pub fn pass(&self) -> bool {
         self.metrics.iter().all(Metric::pass)
+    }
+}
+
+/// The put-back net's count over a case's runs (`SimClock::wall_put_backs` and
+/// `fluid_particle_steps`), for the reports' "put-backs per 10⁵" column: issue 13 holds the
+/// shipped dam breaks to at most one per 10⁵ fluid particle-steps (tests/no_penetration.rs
+/// asserts it over their first 0.5 s; the reports show it over the whole run).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct NetCount {
+    pub put_backs: u64,
+    pub fluid_particle_steps: u64,
+}
+
+impl NetCount {
+    pub fn of(clock: &crate::sim::SimClock) -> Self {
+        Self {
+            put_backs: clock.wall_put_backs,
+            fluid_particle_steps: clock.fluid_particle_steps,
+        }
+    }
+
+    /// Put-backs per 10⁵ fluid particle-steps, as the reports print it ("—" without a run).
+    pub fn per_1e5_text(&self) -> String {
+        if self.fluid_particle_steps == 0 {
+            return "—".into();
+        }
+        format!(
+            "{:.3}",
+            self.put_backs as f64 * 1e5 / self.fluid_particle_steps as f64
+        )
+    }
+}
+
+impl std::ops::AddAssign for NetCount {
+    fn add_assign(&mut self, o: Self) {
+        self.put_backs += o.put_backs;
+        self.fluid_particle_steps += o.fluid_particle_steps;
     }
 }

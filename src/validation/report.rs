@@ -21,16 +21,17 @@ pub fn write(dir: &Path, cases: &[CaseResult], quick: bool) -> Result<(), String
     );
     let _ = writeln!(
         md,
-        "| case | particles | dx [m] | wall s | result |\n|---|---|---|---|---|"
+        "| case | particles | dx [m] | wall s | put-backs per 10⁵ fluid particle-steps | result |\n|---|---|---|---|---|---|"
     );
     for c in cases {
         let _ = writeln!(
             md,
-            "| {} | {} | {} | {:.1} | {} |",
+            "| {} | {} | {} | {:.1} | {} | {} |",
             c.id,
             c.particles,
             c.dx,
             c.wall_s,
+            c.net.per_1e5_text(),
             if c.pass() { "pass" } else { "**FAIL**" }
         );
     }

@@ -74,5 +74,6 @@ pub(super) fn buchner(setup: &Setup) -> Result<CaseResult, String> {
         dx,
         wall_s: wall,
         steps: steps(&app),
+        net: net(&app),
     })
 }

@@ -79,5 +79,6 @@ pub(super) fn hydrostatic(setup: &Setup) -> Result<CaseResult, String> {
         dx,
         wall_s: wall,
         steps: steps(&app),
+        net: net(&app),
     })
 }

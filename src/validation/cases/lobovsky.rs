@@ -151,6 +151,7 @@ pub(super) fn lobovsky(setup: &Setup) -> Result<CaseResult, String> {
         dx,
         wall_s: wall,
         steps: steps(&app),
+        net: net(&app),
     })
 }
 

@@ -177,5 +177,6 @@ pub(super) fn martin_moyce(setup: &Setup) -> Result<CaseResult, String> {
         dx,
         wall_s: wall,
         steps: steps(&app),
+        net: net(&app),
     })
 }

@@ -11,7 +11,7 @@ mod spheric;
 mod taylor_green;
 mod wall_noise;
 
-pub(crate) use super::{CaseResult, Curve, Metric};
+pub(crate) use super::{CaseResult, Curve, Metric, NetCount};
 use crate::scene::{SceneSpec, load_scene};
 use crate::sim::{SimStatus, run_headless};
 use crate::session::headless_app;
@@ -78,6 +78,10 @@ pub(super) fn particles(app: &App) -> usize {
     crate::session::sim(app.world()).particles(app.world())
 }
 
+pub(super) fn net(app: &App) -> super::NetCount {
+    super::NetCount::of(app.world().resource::<crate::sim::SimClock>())
+}
+
 pub(super) fn steps(app: &App) -> u64 {
     app.world()
         .resource::<crate::sim::SimClock>()
@@ -110,6 +114,7 @@ pub fn run_case_or_failure(id: &str, setup: &Setup) -> Result<CaseResult, String
             dx: f64::NAN,
             wall_s: f64::NAN,
             steps: 0,
+            net: Default::default(),
         })
     })
 }

@@ -167,6 +167,7 @@ pub(super) fn shock_tube(setup: &Setup, tube: ShockTube) -> Result<CaseResult, S
     let mut runs = Vec::new();
     let mut first_wall = 0.0;
     let mut first_steps = 0;
+    let mut first_net = NetCount::default();
     for k in 0..=refinements {
         let mut s = base.clone();
         let dx_k = dx / f64::from(1u32 << k);
@@ -175,6 +176,7 @@ pub(super) fn shock_tube(setup: &Setup, tube: ShockTube) -> Result<CaseResult, S
         if k == 0 {
             first_wall = wall;
             first_steps = steps(&app);
+            first_net = net(&app);
         }
         runs.push((dx_k, tube.measure(app.world().resource::<SphState<1>>())));
     }
@@ -260,5 +262,6 @@ pub(super) fn shock_tube(setup: &Setup, tube: ShockTube) -> Result<CaseResult, S
         dx,
         wall_s: first_wall,
         steps: first_steps,
+        net: first_net,
     })
 }

@@ -117,5 +117,6 @@ pub(super) fn spheric(setup: &Setup) -> Result<CaseResult, String> {
         dx,
         wall_s: wall,
         steps: steps(&app),
+        net: net(&app),
     })
 }

@@ -70,5 +70,6 @@ pub(super) fn taylor_green(setup: &Setup) -> Result<CaseResult, String> {
         dx,
         wall_s: wall,
         steps: steps(&app),
+        net: net(&app),
     })
 }

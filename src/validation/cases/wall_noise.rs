@@ -20,6 +20,7 @@ pub(super) fn wall_noise(setup: &Setup) -> Result<CaseResult, String> {
     let mut noise = vec![];
     let mut stopped: Vec<String> = vec![];
     let (mut wall_s, mut particles_n, mut steps_n) = (0.0, 0, 0);
+    let mut net_n = NetCount::default();
     // Classic gets the density filter it needs here (see validation::seed::VARIANTS); the
     // paper's scheme runs as its scene does, without one.
     for (scheme, label, extra) in [
@@ -52,6 +53,7 @@ pub(super) fn wall_noise(setup: &Setup) -> Result<CaseResult, String> {
         wall_s += wall;
         particles_n = particles(&app);
         steps_n += steps(&app);
+        net_n += net(&app);
     }
     let [riemann, classic] = [noise[0], noise[1]];
     Ok(CaseResult {
@@ -89,5 +91,6 @@ pub(super) fn wall_noise(setup: &Setup) -> Result<CaseResult, String> {
         dx,
         wall_s,
         steps: steps_n,
+        net: net_n,
     })
 }
