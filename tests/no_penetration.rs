@@ -25,7 +25,10 @@
 //! zero pressure where the wall pushes nothing, and was caught again at each graze. With the
 //! net acting past 0.1 dx the same 0.5 s need it 243, 64 and 7 times (1.1·10⁻⁶, 3.0·10⁻⁶,
 //! 1.3·10⁻⁷), deepest 0.119, 0.146 and 0.103 dx: the wall's pressure turned the grazes back.
-//! Broken once more: `PUT_BACK_DEPTH` = 0 is the old net, and those three scenes fail again.
+//! Broken again with this net: wall pairs given p_w = 0 → dam_break_2d 5,388 put-backs in
+//! 9.0·10⁷ particle-steps (6.0·10⁻⁵, deepest 0.109 dx) and the test failed — 6× over the bound
+//! where the old net saw 2.9·10⁻²: the mirrored velocity's dissipation still holds most grazes.
+//! And `PUT_BACK_DEPTH` = 0 is the old net, under which those three scenes fail again.
 
 mod common;
 use sluice::sim::SimClock;
