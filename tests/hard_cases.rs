@@ -171,7 +171,8 @@ fn hard_case<const D: usize>(
 /// tall; the 20 m/s jet 1.2·10⁻⁵ with Classic only (Riemann 0). coarse_dam_break (Riemann 0,
 /// Classic 6.1·10⁻⁶) and obstacle_dam_break_3s (7.3·10⁻⁷, 2.3·10⁻⁶) pass.
 const PUT_BACK_KNOWN_RIEMANN: [&str; 2] = ["thin_plate.ron", "spheric_3d_coarse.ron"];
-const PUT_BACK_KNOWN_CLASSIC: [&str; 3] = ["thin_plate.ron", "spheric_3d_coarse.ron", "fast_jet.ron"];
+const PUT_BACK_KNOWN_CLASSIC: [&str; 3] =
+    ["thin_plate.ron", "spheric_3d_coarse.ron", "fast_jet.ron"];
 
 /// As `hard_case`, with the density bound raised to `overshoot`·U/c0 (a case that states why),
 /// and `riemann_fails`: checks the Riemann scheme is known to fail, each with its reason where
