@@ -1,6 +1,6 @@
 //! Contract (issue 15 item 1), without a window: the window's spacing for the seed's 2D dam
 //! break (scenes/dam_break_obstacle_2d.ron, dx = 2 mm) is the scene's coarsened until one
-//! simulated second costs at most `WINDOW_BUDGET_S · WINDOW_SHARE` = 10.5 s of headless wall time
+//! simulated second costs at most `WINDOW_BUDGET_S · WINDOW_SHARE` = 13.5 s of headless wall time
 //! here, and that cost is *measured* at the chosen spacing (not only scaled); the ladder starts
 //! at the scene's own spacing with falling particle counts; the headless run keeps the scene's
 //! spacing. (How fast the window itself then runs is README's window table, measured by

@@ -1,7 +1,8 @@
 //! `--frames N [--screenshot FILE]`: run the window for N frames, save a screenshot through bevy,
 //! print the frame-time split (render thread vs simulation thread), and exit.
 
-use crate::sandbox::SimView;
+use crate::sandbox::{SandboxCommand, SimLink, SimView};
+use crate::scene::SceneSpec;
 use bevy::prelude::*;
 use bevy::render::view::screenshot::{Screenshot, ScreenshotCaptured};
 use std::path::PathBuf;
@@ -10,22 +11,26 @@ use std::time::Instant;
 pub struct CapturePlugin {
     pub frames: u32,
     pub screenshot: Option<PathBuf>,
+    /// The scene the window runs, to time the same interval headless at the end.
+    pub scene: SceneSpec,
 }
 
 #[derive(Resource)]
 struct Capture {
     frames: u32,
     screenshot: Option<PathBuf>,
+    scene: SceneSpec,
     count: u32,
     /// Start of the timed frames (after the first few, which compile pipelines).
     timed_from: Option<(Instant, u32)>,
     requested_at: Option<u32>,
     done: bool,
     saved: Option<Result<PathBuf, String>>,
-    /// Wall clock and simulated time of the first and the latest frame that showed the
-    /// simulation running (a run that finishes before the capture ends is timed to its end).
-    sim_from: Option<(Instant, f64)>,
-    sim_last: Option<(Instant, f64)>,
+    /// Wall clock, simulated time and frame count of the first and the latest frame that showed
+    /// the simulation running (a run that finishes before the capture ends is timed to its end,
+    /// and the frame rate while it played is counted over the same frames).
+    sim_from: Option<(Instant, f64, u32)>,
+    sim_last: Option<(Instant, f64, u32)>,
 }
 
 /// Frames not timed at the start: the first ones build render pipelines and fonts.
@@ -36,6 +41,7 @@ impl Plugin for CapturePlugin {
         app.insert_resource(Capture {
             frames: self.frames,
             screenshot: self.screenshot.clone(),
+            scene: self.scene.clone(),
             count: 0,
             timed_from: None,
             requested_at: None,
@@ -71,7 +77,7 @@ fn count_frames(
     mut commands: Commands,
     mut cap: ResMut<Capture>,
     view: Res<SimView>,
-    spacing: Res<super::WindowSpacing>,
+    link: Res<SimLink>,
     mut exit: MessageWriter<AppExit>,
 ) {
     if cap.done {
@@ -79,9 +85,9 @@ fn count_frames(
     }
     cap.count += 1;
     if let Some(f) = view.frame.as_ref().filter(|f| f.running()) {
-        let now = (Instant::now(), f.time);
+        let now = (Instant::now(), f.time, cap.count);
         cap.sim_from.get_or_insert(now);
-        if cap.sim_last.is_none_or(|(_, t)| f.time > t) {
+        if cap.sim_last.is_none_or(|(_, t, _)| f.time > t) {
             cap.sim_last = Some(now);
         }
     }
@@ -118,33 +124,31 @@ fn count_frames(
             "simulation: {} particles, t = {:.4} s, {} advection steps, {:.1} ms per step on the simulation thread, {:.3}x real time",
             d.particles, f.time, f.advection_steps, step_ms, d.achieved_speed
         );
-        // The pace the window kept, against the headless cost measured at startup at the same
-        // spacing (issue 15: the window should keep ≥ 70 % of headless throughput).
-        if let (Some((w0, t0)), Some((w1, t1))) = (cap.sim_from, cap.sim_last) {
+        // The pace the window kept, against the same interval run headless (issue 15: the
+        // window should keep ≥ 70 % of headless throughput).
+        if let (Some((w0, t0, n0)), Some((w1, t1, n1))) = (cap.sim_from, cap.sim_last) {
             let (wall, sim) = (w1.duration_since(w0).as_secs_f64(), t1 - t0);
             let window_cost = wall / sim.max(1e-12);
             let mut line = format!(
-                "pace: simulated {sim:.4} s in {wall:.1} s of wall time ({:.2} simulated s per wall minute)",
-                60.0 * sim / wall.max(1e-12)
+                "pace: simulated {sim:.4} s in {wall:.1} s of wall time ({:.2} simulated s per wall minute, drawing {:.1} fps meanwhile)",
+                60.0 * sim / wall.max(1e-12),
+                (n1 - n0) as f64 / wall.max(1e-12)
             );
-            if let Some(r) = &spacing.0
-                && r.scene_name == f.scene_name
-            {
-                let rung = &r.rungs[r.chosen];
-                if (rung.dx - f.dx as f64).abs() < 1e-6 * rung.dx && rung.measured {
-                    line.push_str(&format!(
-                        "; headless at dx = {} (measured at startup): {:.1} s per simulated s on the window's solver pool → the window keeps {:.0} % of it",
-                        crate::sandbox::resolution::mm(rung.dx),
-                        rung.cost,
-                        100.0 * rung.cost / window_cost
-                    ));
-                    if let Some(all) = r.all_cores_cost {
-                        line.push_str(&format!(
-                            "; {all:.1} s on every core → {:.0} % of all-core headless throughput",
-                            100.0 * all / window_cost
-                        ));
-                    }
-                }
+            // The same interval headless on every core, with the window's simulation paused so
+            // the two do not share the machine.
+            link.send(SandboxCommand::Pause);
+            if view.crashed.is_none() {
+                let _ = link.wait_for(view.serial, std::time::Duration::from_secs(2), |f| {
+                    !f.running()
+                });
+            }
+            let scene = crate::sandbox::resolution::at_spacing(&cap.scene, f.dx as f64);
+            match crate::sandbox::resolution::measure_cost_between(&scene, None, t0, t1) {
+                Some(headless) => line.push_str(&format!(
+                    "; headless over the same interval (every core, measured now): {headless:.1} s per simulated s → the window keeps {:.0} % of headless throughput",
+                    100.0 * headless / window_cost
+                )),
+                None => line.push_str("; the headless run over the same interval stopped early"),
             }
             println!("{line}");
         }

@@ -53,12 +53,35 @@ pub fn no_display_reason() -> Option<String> {
     None
 }
 
+/// The solver threads' nice value. At 5 a contended solver thread still gets a quarter of a core
+/// (weights 335 : 1024), so its fork-join loops do not stall on a preempted thread as they did at
+/// 15 (3 %), and the renderer still comes first: 28.6-28.9 fps against 24.3-29.2 at 0
+/// (docs/decisions.md).
+const SOLVER_NICE: libc::c_int = 5;
+
 /// Lowers the calling thread's scheduling priority (Linux: per thread).
 fn lower_priority() {
     #[cfg(target_os = "linux")]
     // SAFETY: setpriority with who = 0 only changes the calling thread's nice value.
     unsafe {
-        libc::setpriority(libc::PRIO_PROCESS, 0, 15);
+        libc::setpriority(libc::PRIO_PROCESS, 0, SOLVER_NICE);
+    }
+}
+
+/// Keeps freed memory in the heap instead of handing it back to the kernel. The software
+/// Vulkan driver allocates its per-frame buffers with malloc; with glibc's defaults they came
+/// back as fresh pages, faulted in again every frame (perf on the 2D window: the faults sit in the
+/// driver's copy code; the frame rate while the solver ran rose from ~25 to 25-28 fps;
+/// docs/decisions.md).
+fn keep_freed_memory() {
+    #[cfg(all(target_os = "linux", target_env = "gnu"))]
+    // SAFETY: mallopt only sets allocator parameters; called before the window's threads start.
+    unsafe {
+        // Above any buffer a window frame allocates (a 4K RGBA frame is 33 MB, just past
+        // glibc's own 32 MB cap on its adaptive threshold); not a tuned figure.
+        const LIMIT: libc::c_int = 256 << 20;
+        libc::mallopt(libc::M_MMAP_THRESHOLD, LIMIT);
+        libc::mallopt(libc::M_TRIM_THRESHOLD, LIMIT);
     }
 }
 
@@ -76,48 +99,41 @@ fn window_size() -> (u32, u32) {
 
 /// Opens the window and runs until it is closed (or the capture is done); returns the exit code.
 pub fn run_window(opts: WindowOptions) -> i32 {
+    keep_freed_memory();
     let budget = opts
         .threads
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
         .max(1);
-    // One budget: the renderer keeps one core, the solver's rayon pool takes the rest
-    // (at least one thread), at a lower priority, so drawing and the panel come first. With the
-    // pool on every core its fork-join loops wait on threads the renderer has preempted; the
-    // runs that settled this are in docs/decisions.md, "The window".
-    let solver = budget.saturating_sub(1).max(1);
-    let sim_threads = Some(solver);
+    // One budget: the solver's rayon pool takes every core, a little below the renderer's
+    // priority, and the frame limiter below keeps the renderer to ~29 fps, so between frames
+    // the solver has the machine. (A nice-15 pool one core short, with a controller resting it
+    // while frames were slow, kept 20-28 % of headless throughput; docs/decisions.md, "The
+    // window", has the runs that settled this.)
     let pool = std::sync::Arc::new(
         rayon::ThreadPoolBuilder::new()
-            .num_threads(solver)
+            .num_threads(budget)
             .thread_name(|k| format!("sluice-solver-{k}"))
             .start_handler(|_| lower_priority())
             .build()
             .expect("the solver's thread pool"),
     );
-    // The global pool (every core) only measures the all-core reference below.
-    let _ = rayon::ThreadPoolBuilder::new()
-        .num_threads(budget)
-        .build_global();
-    // Measured before the window opens, with every core (issue 15: the window plays the dam
-    // break while you watch; the headless run keeps the scene's spacing).
+    // Measured before the window opens, on the solver's own pool as the window will run it
+    // (issue 15: the window plays the dam break while you watch; the headless run keeps the
+    // scene's spacing).
     let mut scene = opts.scene;
     let spacing = if opts.scene_spacing {
         None
     } else {
-        // Measured on the solver's own pool, as the window will run it.
-        let mut r = pool.install(|| crate::sandbox::resolution::choose(&scene, sim_threads));
-        // What the same spacing does headless on every core, for the share the window reports.
-        let at = crate::sandbox::resolution::at_spacing(&scene, r.chosen_dx());
-        r.all_cores_cost = crate::sandbox::resolution::measure_cost(&at, Some(budget));
+        let r = pool.install(|| crate::sandbox::resolution::choose(&scene, Some(budget)));
         eprintln!("sluice: {}", r.summary());
         scene = crate::sandbox::resolution::at_spacing(&scene, r.chosen_dx());
         Some(r)
     };
     let mut app = App::new();
-    // A frame every 36 ms (or at once on input), not as fast as it can: the render thread idles
-    // between frames and the solver gets that share of the cores (continuous updates starved
-    // it; docs/decisions.md).
-    let every = crate::sandbox::link::FRAME_INTERVAL_WINDOW;
+    // A frame every 34 ms, not as fast as it can: the renderer idles between frames and the
+    // solver gets that share of the cores. The reactive wait alone is no cap (egui's repaint
+    // requests wake the loop at once), so `hold_frame_interval` enforces it (docs/decisions.md).
+    let every = FRAME_INTERVAL;
     app.insert_resource(bevy::winit::WinitSettings {
         focused_mode: bevy::winit::UpdateMode::reactive(every),
         unfocused_mode: bevy::winit::UpdateMode::reactive(every),
@@ -140,12 +156,17 @@ pub fn run_window(opts: WindowOptions) -> i32 {
     .add_plugins(FrameTimeDiagnosticsPlugin::default())
     .add_plugins(EguiPlugin::default())
     .add_plugins(SandboxPlugin {
-        scene,
+        scene: scene.clone(),
         path: opts.path,
-        threads: sim_threads,
+        threads: Some(budget),
         thread_setup: Some(lower_priority),
         pool: Some(pool),
     })
+    .insert_resource(FrameLimiter {
+        interval: every,
+        next: None,
+    })
+    .add_systems(Last, hold_frame_interval)
     .add_plugins((
         view::ViewPlugin,
         outlines::OutlinePlugin,
@@ -156,10 +177,39 @@ pub fn run_window(opts: WindowOptions) -> i32 {
         app.add_plugins(capture::CapturePlugin {
             frames,
             screenshot: opts.screenshot,
+            scene,
         });
     }
     match app.run() {
         AppExit::Success => 0,
         AppExit::Error(code) => code.get() as i32,
     }
+}
+
+/// The window's frame interval: the update loop waits this long between frames and
+/// `hold_frame_interval` holds it to this, 29.4 fps, leaving the rest of each interval to the
+/// solver. Not 40 ms (25 fps): measured frames run 1-5 ms past the interval while the solver
+/// shares the cores, and the window must draw at least 25 fps (docs/decisions.md).
+const FRAME_INTERVAL: std::time::Duration = std::time::Duration::from_millis(34);
+
+/// When the next frame may start: frames come at most every `interval`.
+#[derive(Resource)]
+struct FrameLimiter {
+    interval: std::time::Duration,
+    next: Option<std::time::Instant>,
+}
+
+/// Sleeps out the rest of the frame interval at the end of each update. A frame late by more
+/// than one interval starts the count afresh, so a slow frame is not followed by a burst.
+fn hold_frame_interval(mut limiter: ResMut<FrameLimiter>) {
+    let now = std::time::Instant::now();
+    let next = match limiter.next {
+        Some(due) if due > now => {
+            std::thread::sleep(due - now);
+            due + limiter.interval
+        }
+        Some(due) if now - due < limiter.interval => due + limiter.interval,
+        _ => now + limiter.interval,
+    };
+    limiter.next = Some(next);
 }

@@ -60,7 +60,6 @@ fn panel(
     mut state: ResMut<PanelState>,
     mut watch: ResMut<SceneWatch>,
     diagnostics: Res<DiagnosticsStore>,
-    link: Res<crate::sandbox::SimLink>,
     spacing: Res<super::WindowSpacing>,
     mut out: MessageWriter<SandboxCommand>,
 ) -> Result {
@@ -69,7 +68,6 @@ fn panel(
         .and_then(|d| d.smoothed())
     {
         state.frame_ms = ms;
-        link.report_frame_time(ms / 1e3);
     }
     let ctx = contexts.ctx_mut()?;
     let mut root = egui::Ui::new(

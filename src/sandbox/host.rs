@@ -54,8 +54,6 @@ pub struct SimHost {
     pub(super) references: Vec<(String, String, SharedCurve)>,
     /// The last message for the user (saved, refused, guard trip).
     pub notice: Option<String>,
-    /// Rest between acoustic sub-steps (the window's); kept across rebuilds.
-    pub(super) pacer: Option<crate::sim::SubstepPacer>,
     /// The particle id the inspector shows.
     pub(super) inspected: Option<u32>,
 }
@@ -102,17 +100,10 @@ impl SimHost {
             entities: Arc::default(),
             references: vec![],
             notice: None,
-            pacer: None,
             inspected: None,
         };
         host.after_build();
         host
-    }
-
-    /// Rests after every acoustic sub-step as `pacer` says, in this app and every rebuilt one.
-    pub fn set_pacer(&mut self, pacer: crate::sim::SubstepPacer) {
-        self.app.insert_resource(pacer.clone());
-        self.pacer = Some(pacer);
     }
 
     pub(super) fn after_build(&mut self) {
@@ -124,9 +115,6 @@ impl SimHost {
             .into_iter()
             .map(|(name, label, curve)| (name, label, Arc::new(curve)))
             .collect();
-        if let Some(p) = &self.pacer {
-            self.app.insert_resource(p.clone());
-        }
     }
 
     pub fn app(&self) -> &App {

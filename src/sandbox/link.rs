@@ -9,7 +9,6 @@ use super::reload::{SceneWatch, watch_scene_file};
 use crate::scene::SceneSpec;
 use bevy::prelude::*;
 use std::path::PathBuf;
-use std::sync::atomic::{AtomicU32, Ordering};
 use std::sync::mpsc::{self, RecvTimeoutError, Sender};
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
@@ -32,56 +31,6 @@ struct Mailbox {
 pub struct SimLink {
     commands: Mutex<Sender<SandboxCommand>>,
     mailbox: Arc<Mutex<Mailbox>>,
-    /// The front end's frame time [µs]; the simulation backs off while it is above the target.
-    frame_time_us: Arc<AtomicU32>,
-}
-
-/// Longest frame interval the window accepts before the simulation backs off [µs]: 25 fps. The
-/// window itself asks for a frame every `FRAME_INTERVAL_WINDOW` (27.8 fps) and leaves the rest of
-/// each interval to the solver (issue 15: the simulation uses what the frame leaves).
-const TARGET_FRAME_US: u32 = 40_000;
-/// The interval the window's update loop waits between frames (crate::gui sets it).
-pub const FRAME_INTERVAL_WINDOW: Duration = Duration::from_millis(36);
-/// Longest rest after a sub-step, as a multiple of the time it computed.
-const MAX_REST: f64 = 8.0;
-
-/// Drawing comes first: while the window misses its frame time, the simulation rests after each
-/// acoustic sub-step for a growing multiple (up to `MAX_REST`) of the time it computed — an
-/// integral controller on the frame time, quick to back off and slow to resume; it then runs
-/// slower than real time and the panel says so. Resting also frees the memory bandwidth the
-/// software rasteriser shares with the solver: resting at most 1.5x, and only between advection
-/// steps, left 2 cores at 24-29 fps.
-struct RestController {
-    frame_time_us: Arc<AtomicU32>,
-    rest: Mutex<f64>,
-}
-
-impl RestController {
-    fn pacer(frame_time_us: Arc<AtomicU32>) -> crate::sim::SubstepPacer {
-        let c = RestController {
-            frame_time_us,
-            rest: Mutex::new(0.0),
-        };
-        crate::sim::SubstepPacer(Arc::new(move |spent| c.rest_after(spent)))
-    }
-
-    fn rest_after(&self, spent: Duration) -> Duration {
-        let ft = self.frame_time_us.load(Ordering::Relaxed);
-        let mut rest = self.rest.lock().expect("rest");
-        // The frame interval never falls below the window's own wait, so "fast enough" is
-        // "within the target", not "below 90 % of it".
-        if ft > TARGET_FRAME_US {
-            *rest = (*rest + 0.25).min(MAX_REST);
-        } else {
-            *rest = (*rest - 0.05).max(0.0);
-        }
-        let d = spent.mul_f64(*rest);
-        drop(rest);
-        if !d.is_zero() {
-            std::thread::sleep(d);
-        }
-        d
-    }
 }
 
 impl SimLink {
@@ -99,8 +48,6 @@ impl SimLink {
         let (tx, rx) = mpsc::channel::<SandboxCommand>();
         let mailbox = Arc::new(Mutex::new(Mailbox::default()));
         let mb = mailbox.clone();
-        let frame_time_us = Arc::new(AtomicU32::new(0));
-        let frame_time = frame_time_us.clone();
         std::thread::Builder::new()
             .name("sluice-simulation".into())
             .spawn(move || {
@@ -118,7 +65,6 @@ impl SimLink {
                     };
                     publish(&mut host);
                     let mut last = Instant::now();
-                    host.set_pacer(RestController::pacer(frame_time.clone()));
                     loop {
                         let idle = host.status() != crate::sim::SimStatus::Running;
                         let wait = if idle {
@@ -169,16 +115,7 @@ impl SimLink {
         SimLink {
             commands: Mutex::new(tx),
             mailbox,
-            frame_time_us,
         }
-    }
-
-    /// Tells the simulation how long the front end's frames take.
-    pub fn report_frame_time(&self, seconds: f64) {
-        self.frame_time_us.store(
-            (seconds * 1e6).min(u32::MAX as f64) as u32,
-            Ordering::Relaxed,
-        );
     }
 
     pub fn send(&self, cmd: SandboxCommand) {

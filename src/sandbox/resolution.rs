@@ -11,11 +11,11 @@ use std::time::{Duration, Instant};
 /// Wall seconds one simulated second may cost in the window (issue 15: a 1 s dam break is
 /// watched in about half a minute).
 pub const WINDOW_BUDGET_S: f64 = 30.0;
-/// The share of the measured headless throughput (on the window's own solver pool, one core
-/// fewer than the machine) the window keeps while drawing: the lower of the 2D and 3D figures
-/// measured under Xvfb with llvmpipe (docs/decisions.md, README's window table). The headless
+/// The share of headless throughput (every core) the window keeps while drawing, measured over
+/// the same simulated interval under Xvfb with llvmpipe on 2 cores: 49 % (2D), 59 % (3D block),
+/// 49 % (SPHERIC box), rounded down (docs/decisions.md, README's window table). The headless
 /// cost aimed for is the budget times this share, so the *window* stays within the budget.
-pub const WINDOW_SHARE: f64 = 0.35;
+pub const WINDOW_SHARE: f64 = 0.45;
 /// Coarsening factors offered, from the scene's spacing up.
 pub const COARSENING: [f64; 7] = [1.0, 1.5, 2.0, 3.0, 4.0, 6.0, 8.0];
 /// Scenes larger than this are not measured at their own spacing (building and stepping them
@@ -44,9 +44,6 @@ pub struct WindowResolution {
     pub rungs: Vec<Rung>,
     /// Index of the rung the window opens at.
     pub chosen: usize,
-    /// Headless cost at the chosen spacing with every core (the window's own measurement uses
-    /// its solver pool), if measured: the reference for the share of throughput the window keeps.
-    pub all_cores_cost: Option<f64>,
 }
 
 impl WindowResolution {
@@ -99,29 +96,62 @@ pub fn particle_count(scene: &SceneSpec) -> usize {
 /// step, then steps until `MEASURE_BUDGET` has passed (at least two). None if the run stops
 /// (finished or failed) before two steps.
 pub fn measure_cost(scene: &SceneSpec, threads: Option<usize>) -> Option<f64> {
-    let mut app = headless_app(scene.clone(), threads);
-    crate::sim::app::ready(&mut app);
-    // As the sandbox runs it: systems on this thread, so the rayon pool measured is the
-    // caller's (`ThreadPool::install`).
-    crate::sim::app::run_schedules_on_this_thread(&mut app);
-    let time = |app: &bevy::prelude::App| app.world().resource::<SimClock>().time;
-    let running =
-        |app: &bevy::prelude::App| *app.world().resource::<SimStatus>() == SimStatus::Running;
-    // Warm-up: the startup systems and the first advection step.
-    for _ in 0..10 {
-        app.update();
-        if time(&app) > 0.0 || !running(&app) {
-            break;
-        }
-    }
-    let (t0, w0) = (time(&app), Instant::now());
+    let mut app = warmed_up_app(scene, threads);
+    let (t0, w0) = (sim_time(&app), Instant::now());
     let mut steps = 0;
     while running(&app) && (steps < 2 || w0.elapsed() < MEASURE_BUDGET) {
         app.update();
         steps += 1;
     }
-    let sim = time(&app) - t0;
+    let sim = sim_time(&app) - t0;
     (steps >= 2 && sim > 0.0).then(|| w0.elapsed().as_secs_f64() / sim)
+}
+
+/// Headless wall seconds per simulated second of `scene` over the simulated interval
+/// [`from`, `to`] (run from t = 0, timed from `from`): the reference a window run over the same
+/// interval is compared with. The first steps of a dam break, at rest, are its cheapest (the
+/// time step shrinks as the flow speeds up), so `measure_cost` alone would flatter the headless
+/// run. None if the run stops before `to`.
+pub fn measure_cost_between(
+    scene: &SceneSpec,
+    threads: Option<usize>,
+    from: f64,
+    to: f64,
+) -> Option<f64> {
+    let mut app = warmed_up_app(scene, threads);
+    while running(&app) && sim_time(&app) < from {
+        app.update();
+    }
+    let (t0, w0) = (sim_time(&app), Instant::now());
+    while running(&app) && sim_time(&app) < to {
+        app.update();
+    }
+    let sim = sim_time(&app) - t0;
+    (sim_time(&app) >= to && sim > 0.0).then(|| w0.elapsed().as_secs_f64() / sim)
+}
+
+/// `scene`'s headless app, its startup systems and first advection step run. As the sandbox
+/// runs it: systems on this thread, so the rayon pool measured is the caller's
+/// (`ThreadPool::install`).
+fn warmed_up_app(scene: &SceneSpec, threads: Option<usize>) -> bevy::prelude::App {
+    let mut app = headless_app(scene.clone(), threads);
+    crate::sim::app::ready(&mut app);
+    crate::sim::app::run_schedules_on_this_thread(&mut app);
+    for _ in 0..10 {
+        app.update();
+        if sim_time(&app) > 0.0 || !running(&app) {
+            break;
+        }
+    }
+    app
+}
+
+fn sim_time(app: &bevy::prelude::App) -> f64 {
+    app.world().resource::<SimClock>().time
+}
+
+fn running(app: &bevy::prelude::App) -> bool {
+    *app.world().resource::<SimStatus>() == SimStatus::Running
 }
 
 /// Picks the window's spacing for `scene`: the finest rung whose cost fits
@@ -171,7 +201,6 @@ pub fn choose(scene: &SceneSpec, threads: Option<usize>) -> WindowResolution {
         scene_dx: scene.particle_spacing,
         rungs,
         chosen,
-        all_cores_cost: None,
     }
 }
 

@@ -5,7 +5,6 @@
 pub mod app;
 pub mod effects;
 pub mod entities;
-pub mod pacing;
 pub mod plugin;
 pub mod probes;
 pub mod sets;
@@ -13,6 +12,5 @@ pub mod stages;
 pub mod state;
 
 pub use app::run_headless;
-pub use pacing::SubstepPacer;
 pub use sets::{AcousticSchedule, AcousticSystems, ActiveScene, SphSystems};
 pub use state::{SimClock, SimStatus, SphState, StageTimers, WorkCounters};

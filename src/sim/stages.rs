@@ -1,6 +1,5 @@
 //! The systems of the core schedule: thin wrappers that time a stage and call the numerical core.
 
-use super::pacing::SubstepPacer;
 use super::sets::{AcousticSchedule, AgreeOnStep, CountedParticles, SubstepDt};
 use super::state::*;
 use crate::core::grid::{build_neighbours_except, sort_by_cell, sort_by_cell_anchored};
@@ -10,7 +9,7 @@ use crate::core::vector::Vect;
 use crate::scene::SceneSpec;
 use crate::scene::build::{build_particles, derived_numbers, scheme};
 use bevy::prelude::*;
-use std::time::{Duration, Instant};
+use std::time::Instant;
 
 /// Builds the core state of a scene (particles sorted, lists ready, pressures consistent).
 pub fn new_state<const D: usize>(scene: &SceneSpec) -> SphState<D> {
@@ -153,10 +152,7 @@ pub fn run_acoustic_substeps<const D: usize>(world: &mut World) {
             (p.len() as u64, p.fluid_count() as u64)
         }
     };
-    let pacer = world.get_resource::<SubstepPacer>().cloned();
-    let mut rested = Duration::ZERO;
     while used < dt_adv * (1.0 - 1e-9) {
-        let t_sub = Instant::now();
         let dt_ac = {
             let st = world.resource::<SphState<D>>();
             agreed(integrate::acoustic_dt(&st.particles, &st.scheme) as f64)
@@ -170,13 +166,10 @@ pub fn run_acoustic_substeps<const D: usize>(world: &mut World) {
         clock.dt_acoustic = dt;
         clock.particle_steps += n;
         clock.fluid_particle_steps += n_fluid;
-        if let Some(p) = &pacer {
-            rested += (p.0)(t_sub.elapsed());
-        }
     }
     world
         .resource_mut::<StageTimers>()
-        .add(Stage::Integrate, t0 + rested);
+        .add(Stage::Integrate, t0);
 }
 
 /// ρ += ½Δt·dρ/dt (rates of the previous sub-step), then p and c.
