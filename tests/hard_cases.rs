@@ -167,10 +167,13 @@ fn hard_case<const D: usize>(
 /// fast_jet 1.2·10⁻⁴, spheric_3d_coarse 4.0·10⁻⁴, coarse_dam_break 3.9·10⁻⁴,
 /// obstacle_dam_break_3s 9.5·10⁻⁵). Now: the one-dx plate 1.2·10⁻⁴ (Riemann) and 7.7·10⁻⁵
 /// (Classic) — the net is that plate's defence by design, its single particle row cannot hold a
-/// jet; the coarse SPHERIC box (H/dx = 18) 1.9·10⁻⁵ and 3.8·10⁻⁵, at a box a few spacings
-/// tall; the 20 m/s jet 1.2·10⁻⁵ with Classic only (Riemann 0). coarse_dam_break (Riemann 0,
-/// Classic 6.1·10⁻⁶) and obstacle_dam_break_3s (7.3·10⁻⁷, 2.3·10⁻⁶) pass.
-const PUT_BACK_KNOWN_RIEMANN: [&str; 2] = ["thin_plate.ron", "spheric_3d_coarse.ron"];
+/// jet; the coarse SPHERIC box (H/dx = 18) with Classic 2.1·10⁻⁵; the 20 m/s jet 1.2·10⁻⁵
+/// with Classic only (Riemann 0). coarse_dam_break (Riemann 0, Classic 6.1·10⁻⁶),
+/// obstacle_dam_break_3s (7.3·10⁻⁷, 2.3·10⁻⁶) and, with Riemann, the coarse SPHERIC box
+/// (6.1·10⁻⁶) pass. The box was 1.9·10⁻⁵ (Riemann) and 3.8·10⁻⁵ (Classic) until its dummy
+/// particles held their own stretched cells' volume and a point in it stopped being put back
+/// through its bottom face onto the floor (2026-12-17, src/geometry/solid.rs `SealedFaces`).
+const PUT_BACK_KNOWN_RIEMANN: [&str; 1] = ["thin_plate.ron"];
 const PUT_BACK_KNOWN_CLASSIC: [&str; 3] =
     ["thin_plate.ron", "spheric_3d_coarse.ron", "fast_jet.ron"];
 

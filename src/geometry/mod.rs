@@ -4,3 +4,4 @@
 pub mod shape;
 pub mod solid;
 pub use shape::SolidShape;
+pub use solid::SealedFaces;

@@ -60,8 +60,9 @@ impl<const D: usize> SolidShape<D> {
     ///
     /// Along each axis the spacing is stretched to extent/round(extent/dx), so that the outermost
     /// points of a box sit exactly half a spacing inside its faces and the particle surface is the
-    /// box's surface, whatever its size.
-    pub fn boundary_lattice(&self, dx: f32, thickness: f32) -> Vec<Vect<D>> {
+    /// box's surface, whatever its size. Returns the points and the volume of one lattice cell
+    /// (the product of the stretched spacings), which is the volume each point stands for.
+    pub fn boundary_lattice(&self, dx: f32, thickness: f32) -> (Vec<Vect<D>>, f32) {
         let (lo, hi) = self.bounds();
         let mut counts = [0usize; D];
         let mut step = [dx; D];
@@ -80,7 +81,7 @@ impl<const D: usize> SolidShape<D> {
                 out.push(p);
             }
         }
-        out
+        (out, step.iter().product())
     }
 }
 
@@ -134,8 +135,17 @@ mod tests {
             min: Vect([0.0, 0.0]),
             max: Vect([0.1, 0.04]),
         };
-        let pts = b.boundary_lattice(0.01, 1.0);
+        let (pts, cell) = b.boundary_lattice(0.01, 1.0);
         assert_eq!(pts.len(), 10 * 4);
+        assert!((cell / 1e-4 - 1.0).abs() < 1e-5);
+        // Stretched to fit (0.104 m = 10 cells of 10.4 mm): each point stands for its own cell.
+        let b = SolidShape::<2>::Box {
+            min: Vect([0.0, 0.0]),
+            max: Vect([0.104, 0.04]),
+        };
+        let (pts, cell) = b.boundary_lattice(0.01, 1.0);
+        assert_eq!(pts.len(), 10 * 4);
+        assert!((cell / 1.04e-4 - 1.0).abs() < 1e-5, "cell {cell}");
         assert!(pts.iter().all(
             |p| (p[0] / 0.01 - 0.5).fract().abs() < 1e-3 || (p[0] / 0.01 - 0.5).fract() > 0.999
         ));

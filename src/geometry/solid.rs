@@ -13,8 +13,87 @@ pub enum SolidGeometry<const D: usize> {
         interior: SolidShape<D>,
         open_top: bool,
     },
-    /// An obstacle: fluid belongs outside `shape`.
-    Obstacle { shape: SolidShape<D> },
+    /// An obstacle: fluid belongs outside `shape`. `sealed` names the faces of a box that rest
+    /// on a tank wall, which no fluid can reach.
+    Obstacle {
+        shape: SolidShape<D>,
+        sealed: SealedFaces<D>,
+    },
+}
+
+/// The faces of a box obstacle that lie on a tank wall (`low[k]`: the face at min along axis k).
+/// A point in the box is put back through the nearest *open* face: through a sealed one it would
+/// land in the crack between the box and the tank wall, where nothing pushes it out (SPHERIC's
+/// box on the floor: 187 particles put onto the floor under it, and one later crushed there to
+/// 1.3 ρ0, docs/decisions.md).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SealedFaces<const D: usize> {
+    pub low: [bool; D],
+    pub high: [bool; D],
+}
+
+impl<const D: usize> Default for SealedFaces<D> {
+    fn default() -> Self {
+        Self {
+            low: [false; D],
+            high: [false; D],
+        }
+    }
+}
+
+impl<const D: usize> SealedFaces<D> {
+    /// The faces of box `[min, max]` that lie on or beyond the tank interior's faces, along the
+    /// axes the obstacle does not move on (a box sliding along the floor stays sealed to it).
+    pub fn of_box_in_tank(
+        min: Vect<D>,
+        max: Vect<D>,
+        tank_min: Vect<D>,
+        tank_max: Vect<D>,
+        open_top: bool,
+        velocity: Vect<D>,
+        tolerance: f32,
+    ) -> Self {
+        let mut sealed = Self::default();
+        for k in 0..D {
+            if velocity[k] != 0.0 {
+                continue;
+            }
+            sealed.low[k] = min[k] <= tank_min[k] + tolerance;
+            sealed.high[k] = max[k] >= tank_max[k] - tolerance && !(open_top && k == D - 1);
+        }
+        sealed
+    }
+
+    fn any(&self) -> bool {
+        self.low.iter().chain(self.high.iter()).any(|&b| b)
+    }
+}
+
+/// For a point inside box `[min, max]`: the outward normal of the nearest open face and the
+/// distance to it (None outside the box, or when every face is sealed).
+fn box_open_face<const D: usize>(
+    min: Vect<D>,
+    max: Vect<D>,
+    sealed: &SealedFaces<D>,
+    p: Vect<D>,
+) -> Option<(Vect<D>, f32)> {
+    if (0..D).any(|k| p[k] <= min[k] || p[k] >= max[k]) {
+        return None;
+    }
+    let mut best: Option<(Vect<D>, f32)> = None;
+    for k in 0..D {
+        for (is_sealed, depth, sign) in [
+            (sealed.low[k], p[k] - min[k], -1.0f32),
+            (sealed.high[k], max[k] - p[k], 1.0),
+        ] {
+            if !is_sealed && best.is_none_or(|(_, d)| depth < d) {
+                let mut n = Vect::<D>::ZERO;
+                n[k] = sign;
+                best = Some((n, depth));
+            }
+        }
+    }
+    best
 }
 
 /// One solid body and its boundary particles' owner index.
@@ -43,7 +122,13 @@ impl<const D: usize> SolidInfo<D> {
                 depth
             }
             SolidGeometry::Tank { .. } => 0.0,
-            SolidGeometry::Obstacle { shape } => -shape.signed_distance(p - offset),
+            SolidGeometry::Obstacle {
+                shape: SolidShape::Box { min, max },
+                sealed,
+            } if sealed.any() => {
+                box_open_face(*min, *max, sealed, p - offset).map_or(0.0, |(_, depth)| depth)
+            }
+            SolidGeometry::Obstacle { shape, .. } => -shape.signed_distance(p - offset),
         }
     }
 }
@@ -80,7 +165,13 @@ impl<const D: usize> SolidInfo<D> {
                 }
             }
             SolidGeometry::Tank { .. } => return None,
-            SolidGeometry::Obstacle { shape } => {
+            SolidGeometry::Obstacle {
+                shape: SolidShape::Box { min, max },
+                sealed,
+            } if sealed.any() => {
+                n = box_open_face(*min, *max, sealed, p - offset)?.0;
+            }
+            SolidGeometry::Obstacle { shape, .. } => {
                 // Outward normal from the signed distance's gradient.
                 n = distance_gradient(shape, p - offset);
                 let len = n.norm();
@@ -109,7 +200,7 @@ impl<const D: usize> SolidInfo<D> {
                 }
             }
             SolidGeometry::Tank { .. } => {}
-            SolidGeometry::Obstacle { shape } => {
+            SolidGeometry::Obstacle { shape, sealed } => {
                 // The signed distance's gradient; one-sided where the central difference cancels
                 // (the mid-plane of a plate, equidistant from both faces).
                 let eps = GRADIENT_STEP;
@@ -121,6 +212,19 @@ impl<const D: usize> SolidInfo<D> {
                         a[k] += eps;
                         n[k] = shape.signed_distance(a) - d0;
                     }
+                }
+                // No fluid lies beyond a sealed face: drop the normal's part through it (a
+                // particle by the box's foot faces out of its side, not into the floor).
+                for k in 0..D {
+                    if (sealed.low[k] && n[k] < 0.0) || (sealed.high[k] && n[k] > 0.0) {
+                        n[k] = 0.0;
+                    }
+                }
+                if n.norm() == 0.0
+                    && let SolidShape::Box { min, max } = shape
+                    && let Some((open, _)) = box_open_face(*min, *max, sealed, p)
+                {
+                    n = open;
                 }
             }
         }
@@ -147,4 +251,65 @@ fn distance_gradient<const D: usize>(shape: &SolidShape<D>, q: Vect<D>) -> Vect<
         n[k] = shape.signed_distance(a) - shape.signed_distance(b);
     }
     n
+}
+
+#[cfg(test)]
+mod tests {
+    //! A box resting on the tank floor puts fluid back out of its sides, never through the face
+    //! it rests on (which would leave the particle in the crack between box and floor).
+    use super::*;
+
+    fn box_on_floor(sealed: bool) -> SolidInfo<3> {
+        let (min, max) = (Vect([0.6, 0.3, 0.0]), Vect([0.8, 0.7, 0.16]));
+        let sealed = if sealed {
+            SealedFaces::of_box_in_tank(
+                min,
+                max,
+                Vect([0.0; 3]),
+                Vect([3.0, 1.0, 1.0]),
+                false,
+                Vect::ZERO,
+                1e-5,
+            )
+        } else {
+            SealedFaces::default()
+        };
+        SolidInfo {
+            name: "box".into(),
+            geometry: SolidGeometry::Obstacle {
+                shape: SolidShape::Box { min, max },
+                sealed,
+            },
+            velocity: Vect::ZERO,
+        }
+    }
+
+    #[test]
+    fn only_the_face_on_the_floor_is_sealed() {
+        let SolidGeometry::Obstacle { sealed, .. } = box_on_floor(true).geometry else {
+            unreachable!()
+        };
+        assert_eq!(sealed.low, [false, false, true]);
+        assert_eq!(sealed.high, [false, false, false]);
+    }
+
+    #[test]
+    fn a_point_low_in_the_box_goes_out_of_its_side_not_into_the_floor() {
+        // 3 mm into the front face (x = 0.8), 2 mm above the floor: nearer the bottom face.
+        let p = Vect([0.797, 0.5, 0.002]);
+        let (n, depth) = box_on_floor(true).push_out(p, Vect::ZERO).unwrap();
+        assert_eq!(n.0, [1.0, 0.0, 0.0]);
+        assert!((depth - 0.003).abs() < 1e-6, "depth {depth}");
+        // Unsealed (the old behaviour) it went down through the bottom, into the floor.
+        let (n, _) = box_on_floor(false).push_out(p, Vect::ZERO).unwrap();
+        assert!(n[2] < -0.9, "unsealed normal {:?}", n.0);
+    }
+
+    #[test]
+    fn a_particle_by_the_foot_faces_out_of_the_side() {
+        // A dummy particle in the box's bottom front corner: its normal loses the part that
+        // pointed into the floor.
+        let n = box_on_floor(true).surface_normal(Vect([0.79, 0.5, 0.01]));
+        assert!((n[0] - 1.0).abs() < 1e-5 && n[2].abs() < 1e-5, "{:?}", n.0);
+    }
 }

@@ -9,7 +9,7 @@ use crate::core::periodic::PeriodicBox;
 use crate::core::scheme::{Cfl, Scheme, SolidMotion};
 use crate::core::lattice_sums::{lattice_moment, lattice_sigma};
 use crate::core::vector::Vect;
-use crate::geometry::SolidShape;
+use crate::geometry::{SealedFaces, SolidShape};
 
 pub use crate::geometry::solid::{SolidGeometry, SolidInfo};
 
@@ -220,20 +220,27 @@ fn initial_flow<const D: usize>(
 }
 
 /// Coordinates along one tank axis: `layers` outside each face and the interior points, which are
-/// spread evenly so that the first and last sit half a (local) spacing from the faces.
-fn tank_axis(min: f32, max: f32, dx: f32, layers: usize, high_layers: bool) -> Vec<(f32, bool)> {
+/// spread evenly so that the first and last sit half a (local) spacing from the faces. Each comes
+/// with whether it is in a wall layer and the spacing it stands for along this axis.
+fn tank_axis(
+    min: f32,
+    max: f32,
+    dx: f32,
+    layers: usize,
+    high_layers: bool,
+) -> Vec<(f32, bool, f32)> {
     let n = ((max - min) / dx).round().max(1.0) as usize;
     let step = (max - min) / n as f32;
     let mut out = Vec::new();
     for l in (0..layers).rev() {
-        out.push((min - (l as f32 + 0.5) * dx, true));
+        out.push((min - (l as f32 + 0.5) * dx, true, dx));
     }
     for k in 0..n {
-        out.push((min + (k as f32 + 0.5) * step, false));
+        out.push((min + (k as f32 + 0.5) * step, false, step));
     }
     if high_layers {
         for l in 0..layers {
-            out.push((max + (l as f32 + 0.5) * dx, true));
+            out.push((max + (l as f32 + 0.5) * dx, true, dx));
         }
     }
     out
@@ -245,7 +252,6 @@ pub fn build_particles<const D: usize>(s: &SceneSpec) -> (Particles<D>, Vec<Soli
     let dr = derived_numbers(s);
     let dx = dr.dx;
     let rho0 = s.fluid.density as f32;
-    let cell_volume = dx.powi(D as i32);
     let eos = Eos {
         law: s.fluid.eos,
         rho0,
@@ -331,7 +337,7 @@ pub fn build_particles<const D: usize>(s: &SceneSpec) -> (Particles<D>, Vec<Soli
     if let Some(t) = &s.tank {
         let owner = solids.len() as u16;
         let (lo, hi): (Vect<D>, Vect<D>) = (vect(&t.min), vect(&t.max));
-        let axes: Vec<Vec<(f32, bool)>> = (0..D)
+        let axes: Vec<Vec<(f32, bool, f32)>> = (0..D)
             .map(|k| {
                 tank_axis(
                     lo[k],
@@ -349,10 +355,12 @@ pub fn build_particles<const D: usize>(s: &SceneSpec) -> (Particles<D>, Vec<Soli
         for idx in lattice_indices(counts) {
             let mut x = Vect::<D>::ZERO;
             let mut in_wall = false;
+            let mut volume = 1.0f32;
             for k in 0..D {
-                let (coord, wall) = axes[k][idx[k]];
+                let (coord, wall, spacing) = axes[k][idx[k]];
                 x[k] = coord;
                 in_wall |= wall;
+                volume *= spacing;
             }
             if in_wall {
                 parts.push(
@@ -363,7 +371,7 @@ pub fn build_particles<const D: usize>(s: &SceneSpec) -> (Particles<D>, Vec<Soli
                     0.0,
                     dr.c0,
                     0.0,
-                    rho0 * cell_volume,
+                    rho0 * volume,
                 );
             }
         }
@@ -384,7 +392,22 @@ pub fn build_particles<const D: usize>(s: &SceneSpec) -> (Particles<D>, Vec<Soli
             MotionSpec::Fixed => Vect::ZERO,
             MotionSpec::Velocity(v) => vect(v),
         };
-        for x in shape.boundary_lattice(dx, thickness) {
+        // Each dummy particle holds its own stretched cell's volume, not dx^D, or the wall reads
+        // thinner than it is and loaded fluid leans into it (docs/decisions.md, SPHERIC's box).
+        let (lattice, cell) = shape.boundary_lattice(dx, thickness);
+        let sealed = match (&shape, &s.tank) {
+            (SolidShape::Box { min, max }, Some(t)) => SealedFaces::of_box_in_tank(
+                *min,
+                *max,
+                vect(&t.min),
+                vect(&t.max),
+                t.open_top,
+                velocity,
+                1e-3 * dx,
+            ),
+            _ => SealedFaces::default(),
+        };
+        for x in lattice {
             parts.push(
                 Kind::Boundary(owner),
                 x,
@@ -393,7 +416,7 @@ pub fn build_particles<const D: usize>(s: &SceneSpec) -> (Particles<D>, Vec<Soli
                 0.0,
                 dr.c0,
                 0.0,
-                rho0 * cell_volume,
+                rho0 * cell,
             );
         }
         let name = if o.name.is_empty() {
@@ -403,7 +426,7 @@ pub fn build_particles<const D: usize>(s: &SceneSpec) -> (Particles<D>, Vec<Soli
         };
         solids.push(SolidInfo {
             name,
-            geometry: SolidGeometry::Obstacle { shape },
+            geometry: SolidGeometry::Obstacle { shape, sealed },
             velocity,
         });
     }
