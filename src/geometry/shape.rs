@@ -138,6 +138,9 @@ mod tests {
         let (pts, cell) = b.boundary_lattice(0.01, 1.0);
         assert_eq!(pts.len(), 10 * 4);
         assert!((cell / 1e-4 - 1.0).abs() < 1e-5);
+        assert!(pts.iter().all(
+            |p| (p[0] / 0.01 - 0.5).fract().abs() < 1e-3 || (p[0] / 0.01 - 0.5).fract() > 0.999
+        ));
         // Stretched to fit (0.104 m = 10 cells of 10.4 mm): each point stands for its own cell.
         let b = SolidShape::<2>::Box {
             min: Vect([0.0, 0.0]),
@@ -146,8 +149,5 @@ mod tests {
         let (pts, cell) = b.boundary_lattice(0.01, 1.0);
         assert_eq!(pts.len(), 10 * 4);
         assert!((cell / 1.04e-4 - 1.0).abs() < 1e-5, "cell {cell}");
-        assert!(pts.iter().all(
-            |p| (p[0] / 0.01 - 0.5).fract().abs() < 1e-3 || (p[0] / 0.01 - 0.5).fract() > 0.999
-        ));
     }
 }
