@@ -75,11 +75,11 @@ fn lobovsky_wall_pressures_and_levels() {
 
 #[test]
 fn spheric_box_loads_and_levels() {
-    // KNOWN FAIL at dx = 0.05 m (H/dx = 11): gauge H1 (0.104, tolerance 0.1); at the full
-    // dx = 0.03 m it passes (docs/accuracy.md). P1's mean load passes (−0.085) since the box's
-    // dummy particles hold their own cells' volume and nothing is put back under the box
-    // (−0.14 … −0.15 before). P5 passes with the pressure floor.
-    check("spheric", &["H1,"]);
+    // Every metric passes at dx = 0.05 m (H/dx = 11) since the scene names particle shifting and
+    // the hydrostatic wall state (2026-12-20): H1 0.096 (tolerance 0.1; it read 0.104 and was
+    // pinned before), P1's mean load +0.004, P5 +0.035. P1 passes since the box's dummy
+    // particles hold their own cells' volume and nothing is put back under the box.
+    check("spheric", &[]);
 }
 
 #[test]

@@ -44,10 +44,9 @@ pub enum WallPressure {
     /// p_w = p_i⁺ + ρ_i·max(0, (g − a_w)·(r_w − r_i)) (Zhang et al. 2017, SPHinXsys), with
     /// p_i⁺ = max(p_i, 0); the fluid side keeps p_i (see `core::rates`). Beside a vertical wall
     /// the wall particles above i get p_i, which pushes still water down along it, so the
-    /// still-water scenes name `Extrapolated`. It stays the default because the SPHERIC box
-    /// dam break without density reinitialisation needs it: with `Extrapolated` a particle
-    /// running along the floor into the box's side is crushed and the guard stops the run
-    /// (docs/decisions.md has both runs; the cause is not isolated).
+    /// still-water scenes and SPHERIC name `Extrapolated`. It stays the default because the 2D
+    /// dam breaks against a wall measure worse with `Extrapolated` (Buchner's arrival 0.194 →
+    /// 0.218 against its 0.2; docs/decisions.md has the runs).
     #[default]
     Clamped,
     /// p_w = max(0, p_i + ρ_i·(g − a_w)·(r_w − r_i)): the hydrostatic extrapolation in every

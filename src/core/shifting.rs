@@ -5,10 +5,18 @@
 //! Without it a shear flow such as the Taylor–Green vortex strings particles along its streamlines,
 //! the kernel sums lose their consistency, and the vortex decays several times faster than viscosity
 //! says. δr_i = −A·h·U·Δt · Σ_j V_j (1 + R (W_ij/W(dx))⁴) ∇_i W_ij with A = 2 (Lind's 1..6),
-//! R = 0.2; |δr_i| ≤ 0.1·dx per step. The fields are not re-interpolated to the new position (an
-//! O(|δr|·∇φ) error, as in Lind's tests). Near a free surface the concentration gradient points out
-//! of the water, so particles whose kernel support is not full (Σ V_j W_ij below 95 % of the
-//! lattice value) are not shifted.
+//! R = 0.2; |δr_i| ≤ 0.1·dx per step. A shifted particle's density and velocity are carried to
+//! its new place by the first-order Taylor step φ_i += δr_i·∇φ_i (Lind et al. 2012, eq. 12), with
+//! ∇φ_i = Σ_j V_j (φ_j − φ_i) ∇W_ij over fluid neighbours (a wall's mirrored state is i's own, so
+//! it adds nothing): the shift is a move of the particle, not of the fluid.
+//!
+//! A particle whose support holds less than the lattice's kernel sum has room beside it — a free
+//! surface or a gap — and moving it down the concentration gradient would pull it further into
+//! that room, so it keeps only the shift's part across that gradient (the near-surface treatment
+//! of Lind et al. 2012 and Sun et al. 2017, with the support's fill as the detector); below ¾ of
+//! the lattice sum (the surface layer itself) it is not shifted. With the full shift up to 95 %
+//! fill and none below, SPHERIC's P1 read +0.11 ρgH above the experiment (+0.10 with this
+//! treatment, −0.04 unshifted; docs/decisions.md).
 
 use super::grid::NeighbourList;
 use super::particles::Particles;
@@ -22,8 +30,9 @@ const STRENGTH: f32 = 2.0;
 const ANTI_CLUSTER: f32 = 0.2;
 /// Largest shift per step, in particle spacings.
 const MAX_SHIFT: f32 = 0.1;
-/// Fraction of the full-lattice kernel sum below which a particle counts as near a free surface.
-const FULL_SUPPORT: f32 = 0.95;
+/// Fraction of the full-lattice kernel sum below which a particle is on a free surface and is not
+/// shifted (a flat surface's particles hold about ½, the next layer in about ¾).
+const FREE_SURFACE: f32 = 0.75;
 
 /// Shifts the interior fluid particles for an advection step of length `dt` at speed scale
 /// `speed`. Returns the number of pair evaluations.
@@ -41,42 +50,72 @@ pub fn shift_particles<const D: usize>(
     let w0 = kernel.value(0.0);
     let coefficient = STRENGTH * h * speed * dt;
     let limit = MAX_SHIFT * dx;
-    let full = FULL_SUPPORT * scheme.lattice_sigma;
-    let shifts: Vec<Vect<D>> = (0..parts.len())
+    let full = scheme.lattice_sigma;
+    let surface = FREE_SURFACE * scheme.lattice_sigma;
+    let shifts: Vec<(Vect<D>, f32, Vect<D>)> = (0..parts.len())
         .into_par_iter()
         .with_min_len(256)
         .map(|i| {
             if !parts.kind[i].is_fluid() {
-                return Vect::ZERO;
+                return (Vect::ZERO, 0.0, Vect::ZERO);
             }
             let mut concentration = parts.volume(i) * w0;
             let mut gradient = Vect::ZERO;
+            let mut towards_crowd = Vect::ZERO;
             for pair in list.of(i) {
                 let j = pair.j as usize;
                 let vol = parts.volume(j);
                 let w = kernel.value(pair.r);
                 concentration += vol * w;
+                // ∇_i W_ij = dw·e points at j: down the gradient is away from crowded neighbours.
+                towards_crowd += pair.unit * (vol * pair.dw);
                 let ratio = w / w_dx;
                 let weight = 1.0 + ANTI_CLUSTER * ratio * ratio * ratio * ratio;
-                // ∇_i W_ij = dw·e points at j: down the gradient is away from crowded neighbours.
                 gradient += pair.unit * (vol * weight * pair.dw);
             }
+            if concentration < surface {
+                return (Vect::ZERO, 0.0, Vect::ZERO);
+            }
             if concentration < full {
-                return Vect::ZERO;
+                // Room in the support: only rearrange along the layer, never pull the particle
+                // further into the gap it borders.
+                let len = towards_crowd.norm();
+                if len > 0.0 {
+                    let n = towards_crowd * (1.0 / len);
+                    gradient -= n * gradient.dot(n);
+                }
             }
             let shift = gradient * -coefficient;
             let len = shift.norm();
-            if len > limit {
+            let shift = if len > limit {
                 shift * (limit / len)
             } else {
                 shift
+            };
+            // δr·∇φ = Σ_j V_j (φ_j − φ_i) (∇W_ij·δr), fluid neighbours only.
+            let (mut d_rho, mut d_vel) = (0.0f32, Vect::<D>::ZERO);
+            for pair in list.of(i) {
+                let j = pair.j as usize;
+                if !parts.kind[j].is_fluid() {
+                    continue;
+                }
+                let along = parts.volume(j) * pair.dw * pair.unit.dot(shift);
+                d_rho += (parts.rho[j] - parts.rho[i]) * along;
+                d_vel += (parts.vel[j] - parts.vel[i]) * along;
             }
+            (shift, d_rho, d_vel)
         })
         .collect();
     parts
         .pos
         .par_iter_mut()
+        .zip(parts.rho.par_iter_mut())
+        .zip(parts.vel.par_iter_mut())
         .zip(shifts.par_iter())
-        .for_each(|(x, d)| *x += *d);
+        .for_each(|(((x, rho), v), (d, d_rho, d_vel))| {
+            *x += *d;
+            *rho += *d_rho;
+            *v += *d_vel;
+        });
     list.pair_count() as u64
 }

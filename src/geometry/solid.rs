@@ -70,14 +70,17 @@ impl<const D: usize> SealedFaces<D> {
 }
 
 /// For a point inside box `[min, max]`: the outward normal of the nearest open face and the
-/// distance to it (None outside the box, or when every face is sealed).
+/// distance to it (None outside the box, or when every face is sealed). A sealed face does not
+/// bound the box: the box reaches on through the tank wall it rests on, so a point that slid
+/// under its footprint, within the band the tank's own put-back leaves (z in (−0.1 dx, 0]), is
+/// still inside it and goes out of a side rather than staying in the crack.
 fn box_open_face<const D: usize>(
     min: Vect<D>,
     max: Vect<D>,
     sealed: &SealedFaces<D>,
     p: Vect<D>,
 ) -> Option<(Vect<D>, f32)> {
-    if (0..D).any(|k| p[k] <= min[k] || p[k] >= max[k]) {
+    if (0..D).any(|k| (p[k] <= min[k] && !sealed.low[k]) || (p[k] >= max[k] && !sealed.high[k])) {
         return None;
     }
     let mut best: Option<(Vect<D>, f32)> = None;
@@ -303,6 +306,22 @@ mod tests {
         // Unsealed (the old behaviour) it went down through the bottom, into the floor.
         let (n, _) = box_on_floor(false).push_out(p, Vect::ZERO).unwrap();
         assert!(n[2] < -0.9, "unsealed normal {:?}", n.0);
+    }
+
+    #[test]
+    fn a_point_in_the_crack_under_the_box_goes_out_of_its_side() {
+        // Under the footprint, 0.5 mm below the floor (inside the tank's 0.1 dx band, where the
+        // tank does not put it back), 4 mm in from the front face: the box puts it out there.
+        let p = Vect([0.796, 0.5, -0.0005]);
+        let (n, depth) = box_on_floor(true).push_out(p, Vect::ZERO).unwrap();
+        assert_eq!(n.0, [1.0, 0.0, 0.0]);
+        assert!((depth - 0.004).abs() < 1e-6, "depth {depth}");
+        // Beside the box, not under it: nothing to do with the box.
+        assert!(
+            box_on_floor(true)
+                .push_out(Vect([0.81, 0.5, -0.0005]), Vect::ZERO)
+                .is_none()
+        );
     }
 
     #[test]

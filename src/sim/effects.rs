@@ -383,12 +383,17 @@ fn energy_equation<const D: usize>(
 fn shift_toward_uniform_spacing<const D: usize>(
     mut st: ResMut<SphState<D>>,
     clock: Res<SimClock>,
+    agree: Option<Res<super::sets::AgreeOnStep>>,
     mut timers: ResMut<StageTimers>,
     mut work: ResMut<WorkCounters>,
 ) {
     let t0 = Instant::now();
     let st = &mut *st;
-    let speed = max_speed(&st.particles).max(st.scheme.reference_velocity);
+    // The whole run's fastest particle, not this rank's: a split run must shift as one process
+    // does (the ranks agree on the smallest of the negated speeds).
+    let local = max_speed(&st.particles) as f64;
+    let fastest = agree.map_or(local, |a| -(a.0)(-local)) as f32;
+    let speed = fastest.max(st.scheme.reference_velocity);
     work.shifting_pairs += shift_particles(
         &mut st.particles,
         &st.neighbours,
