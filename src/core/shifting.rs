@@ -6,7 +6,7 @@
 //! the kernel sums lose their consistency, and the vortex decays several times faster than viscosity
 //! says. δr_i = −A·h·U·Δt · Σ_j V_j (1 + R (W_ij/W(dx))⁴) ∇_i W_ij with A = 2 (Lind's 1..6),
 //! R = 0.2; |δr_i| ≤ 0.1·dx per step. A shifted particle's density and velocity are carried to
-//! its new place by the first-order Taylor step φ_i += δr_i·∇φ_i (Lind et al. 2012, eq. 12), with
+//! its new place by the first-order Taylor step φ_i += δr_i·∇φ_i (Lind et al. 2012), with
 //! ∇φ_i = Σ_j V_j (φ_j − φ_i) ∇W_ij over fluid neighbours (a wall's mirrored state is i's own, so
 //! it adds nothing): the shift is a move of the particle, not of the fluid.
 //!
@@ -14,9 +14,12 @@
 //! surface or a gap — and moving it down the concentration gradient would pull it further into
 //! that room, so it keeps only the shift's part across that gradient (the near-surface treatment
 //! of Lind et al. 2012 and Sun et al. 2017, with the support's fill as the detector); below ¾ of
-//! the lattice sum (the surface layer itself) it is not shifted. With the full shift up to 95 %
-//! fill and none below, SPHERIC's P1 read +0.11 ρgH above the experiment (+0.10 with this
-//! treatment, −0.04 unshifted; docs/decisions.md).
+//! the lattice sum (the surface layer itself) it is not shifted (Taylor–Green's decay-rate error
+//! +0.0195 → −0.0002 with both changes).
+//!
+//! Not for wall loads: in the dam breaks shifting moves load into the floor corner (Lobovský's
+//! sensors 1–3 read +0.13 to +0.26 ρgH high with it, +0.02 to +0.04 without; SPHERIC's P1
+//! +0.15), so those scenes do not name it (docs/decisions.md).
 
 use super::grid::NeighbourList;
 use super::particles::Particles;
