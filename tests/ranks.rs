@@ -7,8 +7,9 @@
 //! neighbours come in the anchored lattice's id order on any rank, halo copies are their
 //! owners' records after every pair pass, and the time step is a minimum (exact).
 //! Also: the ranks partition the particles (each owned once), the slabs rebalance when the
-//! loads drift past the threshold, and moving obstacles (prescribed motion) and a periodic box
-//! (Taylor–Green, wrapping across the slab seam) stay bitwise too.
+//! loads drift past the threshold, and moving obstacles (prescribed motion), a periodic box
+//! (Taylor–Green, wrapping across the slab seam) and particle shifting in a flow faster than
+//! its reference speed stay bitwise too.
 //! Probes are the run's, not a rank's: a row of 40 pressure and water-height probes across the
 //! 2D tank (some within a support of a cut, where a neighbour's halo also sees the point) reads
 //! bitwise the same series on 2 and 3 ranks as on one — each point evaluated by its owner.
@@ -157,5 +158,20 @@ fn a_periodic_box_wraps_across_the_slab_seam_and_stays_the_same() {
 #[test]
 fn spheric_box_3d_is_the_same_on_2_and_3_ranks() {
     let scene = common::scene("spheric_test2_3d.ron", &["particle_spacing=0.05"]);
+    same_on_any_rank_count::<3>(scene, 200);
+}
+
+/// Particle shifting in a flow faster than its reference speed: the shift's speed scale is the
+/// whole run's fastest particle. Broken once (2026-12-20): with each rank's own fastest particle
+/// the clocks differed after 200 steps (0.86735934 against 0.86735906 s).
+#[test]
+fn shifting_in_a_fast_flow_is_the_same_on_2_and_3_ranks() {
+    let scene = common::scene(
+        "spheric_test2_3d.ron",
+        &[
+            "particle_spacing=0.05",
+            r#"effects=["Gravity","Viscosity","KernelCorrection","PressureFloor","ParticleShifting"]"#,
+        ],
+    );
     same_on_any_rank_count::<3>(scene, 200);
 }
