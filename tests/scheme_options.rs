@@ -1,6 +1,6 @@
 //! Contract: every scheme option the scene format offers runs a dam break stably and moves its
 //! front: kernels (cubic spline, Wendland C2), impedance (mean ρc, the seed's C_RL `Roe`, `RoeProduct`), dissipation (limiter,
-//! full), wall pressure (clamped, extrapolated) and equations of state (linear, Tait γ = 7).
+//! full; at the walls alone), wall pressure (clamped, extrapolated) and equations of state (linear, Tait γ = 7).
 //! Each variant runs Martin & Moyce's column at a/dx = 20 to T = 2 and must stay finite (the
 //! guard), keep |ρ−ρ0|/ρ0 below U_ref/c0 = 0.1 at every step (the water-hammer bound: an impact
 //! at U_ref compresses by at most ρ0·c0·U_ref/c0² — the guard's stop is three times this, so a
@@ -59,6 +59,7 @@ fn every_scheme_option_runs_a_dam_break() {
         &["riemann.impedance=Roe"],
         &["riemann.impedance=RoeProduct"],
         &["riemann.wall_pressure=Extrapolated"],
+        &["riemann.wall_dissipation=\"Full\""],
         &["fluid.eos={\"Tait\":{\"gamma\":7}}"],
         &["effects=[\"Gravity\"]"],
         &["scheme={\"Classic\":{\"alpha\":0.02}}"],

@@ -37,6 +37,7 @@ fn roe_impedance_is_eq_15() {
         dissipation: Dissipation::Full,
         wall_pressure: WallPressure::Clamped,
         pressure_jump: sluice::core::riemann::PressureJump::Total,
+        wall_dissipation: None,
     };
     let side = |rho: f32, p: f32| SideState {
         rho,

@@ -124,9 +124,14 @@ fn solve_pair<const D: usize>(
         c: c_j,
         u: v_j.dot(pair.unit),
     };
-    let star = scheme
-        .pair_scheme
-        .solve(&scheme.riemann, &left, &right, pair.r, h, head);
+    let star = scheme.pair_scheme.solve(
+        &scheme.riemann.for_pair(wall),
+        &left,
+        &right,
+        pair.r,
+        h,
+        head,
+    );
     // v* = u* e + the mean tangential velocity, so v_i − v* = ½(v_i − v_j) + (½(U_L+U_R) − u*) e.
     let rel = (me.vel - v_j) * 0.5 + pair.unit * (0.5 * (left.u + right.u) - star.u_star);
     (star, rel, other.vol)

@@ -78,6 +78,10 @@ pub struct RiemannOptions {
     pub dissipation: Dissipation,
     pub wall_pressure: WallPressure,
     pub pressure_jump: PressureJump,
+    /// The dissipation of wall pairs when it differs from `dissipation`; `None` (the default)
+    /// takes the same for both. `Full` at the walls alone cuts SPHERIC's put-backs tenfold but
+    /// lowers the fluid's pressure at the face, where the probes read it (docs/decisions.md).
+    pub wall_dissipation: Option<Dissipation>,
 }
 
 /// How a pair's interface state is formed.
@@ -161,6 +165,18 @@ impl RiemannOptions {
         }
     }
 
+    /// The options a pair is solved with: a wall pair takes `wall_dissipation` where it is set.
+    #[inline(always)]
+    pub fn for_pair(&self, wall: bool) -> RiemannOptions {
+        match self.wall_dissipation {
+            Some(dissipation) if wall => RiemannOptions {
+                dissipation,
+                ..*self
+            },
+            _ => *self,
+        }
+    }
+
     /// Solves the pair problem.
     #[inline(always)]
     pub fn solve(&self, l: &SideState, r: &SideState) -> Interface {
@@ -214,6 +230,7 @@ mod tests {
                     dissipation,
                     wall_pressure: WallPressure::Clamped,
                     pressure_jump: PressureJump::Total,
+                    wall_dissipation: None,
                 });
             }
         }
@@ -355,5 +372,26 @@ mod tests {
             assert!((ij.p_star - ji.p_star).abs() < 1e-3);
             assert!((ij.u_star + ji.u_star).abs() < 1e-6);
         }
+    }
+    #[test]
+    fn wall_dissipation_applies_to_wall_pairs_only() {
+        // An approaching pair at rest pressure: p* = ½ Z̃ (U_L − U_R), Z̃ = ρ·min(3·2, 10) = 6ρ
+        // under the limiter, ρc = 10ρ under full dissipation.
+        let side = |u| SideState {
+            rho: 1.0,
+            p: 0.0,
+            c: 10.0,
+            u,
+        };
+        let o = RiemannOptions {
+            wall_dissipation: Some(Dissipation::Full),
+            ..Default::default()
+        };
+        let p_star = |wall| o.for_pair(wall).solve(&side(1.0), &side(-1.0)).p_star;
+        assert_eq!(p_star(false), 6.0);
+        assert_eq!(p_star(true), 10.0);
+        // Unset, a wall pair is solved as any other.
+        let unset = RiemannOptions::default().for_pair(true);
+        assert_eq!(unset.solve(&side(1.0), &side(-1.0)).p_star, 6.0);
     }
 }

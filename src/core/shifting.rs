@@ -24,7 +24,7 @@
 use super::grid::NeighbourList;
 use super::particles::Particles;
 use super::scheme::Scheme;
-use super::vector::Vect;
+use super::vector::{Mat, Vect};
 use rayon::prelude::*;
 
 /// Lind's diffusion coefficient A in D = A·h·U·Δt.
@@ -65,16 +65,24 @@ pub fn shift_particles<const D: usize>(
             let mut concentration = parts.volume(i) * w0;
             let mut gradient = Vect::ZERO;
             let mut towards_crowd = Vect::ZERO;
+            // ∇ρ_i and ∇v_i = Σ_j V_j (φ_j − φ_i) ∇W_ij over fluid neighbours, gathered in the
+            // same walk; the Taylor step dots them with δr once δr is known.
+            let (mut grad_rho, mut grad_vel) = (Vect::<D>::ZERO, Mat::<D>::ZERO);
             for pair in list.of(i) {
                 let j = pair.j as usize;
                 let vol = parts.volume(j);
                 let w = kernel.value(pair.r);
                 concentration += vol * w;
                 // ∇_i W_ij = dw·e points at j: down the gradient is away from crowded neighbours.
-                towards_crowd += pair.unit * (vol * pair.dw);
+                let grad_w = pair.unit * (vol * pair.dw);
+                towards_crowd += grad_w;
                 let ratio = w / w_dx;
                 let weight = 1.0 + ANTI_CLUSTER * ratio * ratio * ratio * ratio;
-                gradient += pair.unit * (vol * weight * pair.dw);
+                gradient += grad_w * weight;
+                if parts.kind[j].is_fluid() {
+                    grad_rho += grad_w * (parts.rho[j] - parts.rho[i]);
+                    grad_vel += (parts.vel[j] - parts.vel[i]).outer(grad_w);
+                }
             }
             if concentration < surface {
                 return (Vect::ZERO, 0.0, Vect::ZERO);
@@ -95,18 +103,7 @@ pub fn shift_particles<const D: usize>(
             } else {
                 shift
             };
-            // δr·∇φ = Σ_j V_j (φ_j − φ_i) (∇W_ij·δr), fluid neighbours only.
-            let (mut d_rho, mut d_vel) = (0.0f32, Vect::<D>::ZERO);
-            for pair in list.of(i) {
-                let j = pair.j as usize;
-                if !parts.kind[j].is_fluid() {
-                    continue;
-                }
-                let along = parts.volume(j) * pair.dw * pair.unit.dot(shift);
-                d_rho += (parts.rho[j] - parts.rho[i]) * along;
-                d_vel += (parts.vel[j] - parts.vel[i]) * along;
-            }
-            (shift, d_rho, d_vel)
+            (shift, grad_rho.dot(shift), grad_vel.mul_vec(shift))
         })
         .collect();
     parts

@@ -99,6 +99,31 @@ fn box_open_face<const D: usize>(
     best
 }
 
+/// For a point and a tank interior `[min, max]` (no lid when `open_top`): the wall the point is
+/// furthest beyond, as its normal into the tank, and how far beyond it (negative when inside, the
+/// distance to the nearest wall). `penetration` and `push_out` both read it, so the face a point
+/// is put back through is the one its depth was measured to.
+fn tank_wall_beyond<const D: usize>(
+    min: Vect<D>,
+    max: Vect<D>,
+    open_top: bool,
+    p: Vect<D>,
+) -> (Vect<D>, f32) {
+    let mut best = (Vect::<D>::ZERO, f32::MIN);
+    for k in 0..D {
+        let lidded = !(open_top && k == D - 1);
+        for (walled, beyond, sign) in [(true, min[k] - p[k], 1.0f32), (lidded, p[k] - max[k], -1.0)]
+        {
+            if walled && beyond > best.1 {
+                let mut n = Vect::<D>::ZERO;
+                n[k] = sign;
+                best = (n, beyond);
+            }
+        }
+    }
+    best
+}
+
 /// One solid body and its boundary particles' owner index.
 #[derive(Clone, Debug)]
 pub struct SolidInfo<const D: usize> {
@@ -114,16 +139,9 @@ impl<const D: usize> SolidInfo<D> {
             SolidGeometry::Tank {
                 interior: SolidShape::Box { min, max },
                 open_top,
-            } => {
-                let mut depth = 0.0f32;
-                for k in 0..D {
-                    depth = depth.max(min[k] + offset[k] - p[k]);
-                    if !(*open_top && k == D - 1) {
-                        depth = depth.max(p[k] - max[k] - offset[k]);
-                    }
-                }
-                depth
-            }
+            } => tank_wall_beyond(*min, *max, *open_top, p - offset)
+                .1
+                .max(0.0),
             SolidGeometry::Tank { .. } => 0.0,
             SolidGeometry::Obstacle {
                 shape: SolidShape::Box { min, max },
@@ -144,46 +162,26 @@ impl<const D: usize> SolidInfo<D> {
         if depth <= 0.0 {
             return None;
         }
-        let mut n = Vect::<D>::ZERO;
-        match &self.geometry {
+        let n = match &self.geometry {
             SolidGeometry::Tank {
                 interior: SolidShape::Box { min, max },
                 open_top,
-            } => {
-                // The face the point is deepest beyond; its normal points into the tank.
-                let mut best = f32::MIN;
-                for k in 0..D {
-                    let below = min[k] + offset[k] - p[k];
-                    if below > best {
-                        best = below;
-                        n = Vect::ZERO;
-                        n[k] = 1.0;
-                    }
-                    let above = p[k] - max[k] - offset[k];
-                    if !(*open_top && k == D - 1) && above > best {
-                        best = above;
-                        n = Vect::ZERO;
-                        n[k] = -1.0;
-                    }
-                }
-            }
+            } => tank_wall_beyond(*min, *max, *open_top, p - offset).0,
             SolidGeometry::Tank { .. } => return None,
             SolidGeometry::Obstacle {
                 shape: SolidShape::Box { min, max },
                 sealed,
-            } if sealed.any() => {
-                n = box_open_face(*min, *max, sealed, p - offset)?.0;
-            }
+            } if sealed.any() => box_open_face(*min, *max, sealed, p - offset)?.0,
             SolidGeometry::Obstacle { shape, .. } => {
                 // Outward normal from the signed distance's gradient.
-                n = distance_gradient(shape, p - offset);
+                let n = distance_gradient(shape, p - offset);
                 let len = n.norm();
                 if len.is_nan() || len <= 0.0 {
                     return None;
                 }
-                n *= 1.0 / len;
+                n * (1.0 / len)
             }
-        }
+        };
         Some((n, depth))
     }
 
@@ -330,5 +328,33 @@ mod tests {
         // pointed into the floor.
         let n = box_on_floor(true).surface_normal(Vect([0.79, 0.5, 0.01]));
         assert!((n[0] - 1.0).abs() < 1e-5 && n[2].abs() < 1e-5, "{:?}", n.0);
+    }
+    #[test]
+    fn a_tank_puts_a_point_back_through_the_face_it_is_deepest_beyond() {
+        let tank = |open_top| SolidInfo::<2> {
+            name: "tank".into(),
+            geometry: SolidGeometry::Tank {
+                interior: SolidShape::Box {
+                    min: Vect::ZERO,
+                    max: Vect([1.0, 0.5]),
+                },
+                open_top,
+            },
+            velocity: Vect::ZERO,
+        };
+        // 2 mm past the far wall, 1 mm below the floor: out through the wall, 2 mm deep.
+        let (n, depth) = tank(true)
+            .push_out(Vect([1.002, -0.001]), Vect::ZERO)
+            .unwrap();
+        assert_eq!(n.0, [-1.0, 0.0]);
+        assert!((depth - 0.002).abs() < 1e-6, "depth {depth}");
+        // Above the top: nothing when it is open, down through the lid when it is not.
+        let above = Vect([0.5, 0.503]);
+        assert!(tank(true).push_out(above, Vect::ZERO).is_none());
+        let (n, depth) = tank(false).push_out(above, Vect::ZERO).unwrap();
+        assert_eq!(n.0, [0.0, -1.0]);
+        assert!((depth - 0.003).abs() < 1e-6, "depth {depth}");
+        // The offset moves the tank: 5 mm up, the same point is inside.
+        assert!(tank(false).push_out(above, Vect([0.0, 0.005])).is_none());
     }
 }

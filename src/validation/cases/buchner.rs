@@ -4,17 +4,30 @@ use super::series::*;
 use super::*;
 use crate::sim::probes::scaled_series;
 
+/// The far wall's face [m] (5.366H) and the experiment's sensor centre on it [m] (Buchner 2002,
+/// 160 mm; ../shared/validation/buchner_2002_2d_dambreak/SOURCE.txt).
+const WALL_X: f64 = 3.2196;
+const SENSOR_Z: f64 = 0.16;
+const SENSOR_PROBE: &str = "far_wall_sensor_height";
+
 /// Far-wall pressure at z = 0.2H of the Zhang et al. (2017) dam break against Buchner (2002).
 pub(super) fn buchner(setup: &Setup) -> Result<CaseResult, String> {
     let (quick, root) = (setup.quick, setup.root);
     let dx = if quick { 0.015 } else { 0.006 };
-    let s = scene(
+    let mut s = scene(
         setup,
         "dam_break_2d.ron",
         &[format!("particle_spacing={dx}")],
     )?;
     let dx = s.particle_spacing;
     let h = 0.6f64;
+    // The experiment's sensor centre is at z = 160 mm = 0.267H, not at the 0.2H the SPH papers
+    // (and the scene's own probe) use: sample there too, to compare like with like.
+    s.probes.push(crate::scene::ProbeSpec::Pressure {
+        name: SENSOR_PROBE.into(),
+        at: vec![WALL_X, SENSOR_Z],
+        reference: None,
+    });
     let t_scale = (9.81 / h).sqrt();
     let p_scale = 1.0 / (1000.0 * 9.81 * h);
     let (mut app, wall) = run(s, Some(7.0 / t_scale))?;
@@ -27,7 +40,11 @@ pub(super) fn buchner(setup: &Setup) -> Result<CaseResult, String> {
     // over ΔT = 0.2 (50 ms), which removes the acoustic ringing (reported on its own below).
     let rms = rms_difference(&moving_average(&sim, 0.2), &exp, 2.5..=6.0);
     let noise = high_frequency_rms(&sim, 2.5..=6.0, 0.2);
-    let mean_difference = mean_difference(&sim, &exp, 3.0..=5.5);
+    let mean_load = mean_difference(&sim, &exp, 3.0..=5.5);
+    let at_sensor = scaled_series(app.world_mut(), SENSOR_PROBE, t_scale, p_scale)
+        .ok_or("no sensor-height probe")?;
+    let sensor_rms = rms_difference(&moving_average(&at_sensor, 0.2), &exp, 2.5..=6.0);
+    let sensor_mean = mean_difference(&at_sensor, &exp, 3.0..=5.5);
     Ok(CaseResult {
         id: "buchner",
         title: "Far-wall pressure at z = 0.2H, 2D dam break (H = 0.6 m)".into(),
@@ -64,11 +81,24 @@ pub(super) fn buchner(setup: &Setup) -> Result<CaseResult, String> {
             },
             Metric {
                 name: "mean p/(ρgH) difference, 3 ≤ T ≤ 5.5".into(),
-                value: mean_difference,
+                value: mean_load,
                 tolerance: 0.1,
                 unit: "",
                 reason: "the quasi-static run-up load: hydrostatics of the water against the wall, insensitive to the impact's timing",
             },
+            Metric::reported(
+                "at the experiment's sensor height z = 0.267H: RMS of load difference, 2.5 ≤ T ≤ 6"
+                    .into(),
+                sensor_rms,
+                "",
+                "like with like: the experiment's sensor centre is at 160 mm (SOURCE.txt), 0.067H above the probe the SPH papers use",
+            ),
+            Metric::reported(
+                "at z = 0.267H: mean p/(ρgH) difference, 3 ≤ T ≤ 5.5".into(),
+                sensor_mean,
+                "",
+                "as above; hydrostatics alone would put it 0.067 below the 0.2H figure",
+            ),
         ],
         particles: particles(&app),
         dx,
