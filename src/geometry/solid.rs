@@ -158,15 +158,21 @@ impl<const D: usize> SolidInfo<D> {
     /// For a point inside the solid's material: the outward unit normal of the nearest face and
     /// how deep the point is (None outside).
     pub fn push_out(&self, p: Vect<D>, offset: Vect<D>) -> Option<(Vect<D>, f32)> {
+        // A tank's face and depth come from one walk over its faces (this runs for every fluid
+        // particle every sub-step).
+        if let SolidGeometry::Tank {
+            interior: SolidShape::Box { min, max },
+            open_top,
+        } = &self.geometry
+        {
+            let (n, beyond) = tank_wall_beyond(*min, *max, *open_top, p - offset);
+            return (beyond > 0.0).then_some((n, beyond));
+        }
         let depth = self.penetration(p, offset);
         if depth <= 0.0 {
             return None;
         }
         let n = match &self.geometry {
-            SolidGeometry::Tank {
-                interior: SolidShape::Box { min, max },
-                open_top,
-            } => tank_wall_beyond(*min, *max, *open_top, p - offset).0,
             SolidGeometry::Tank { .. } => return None,
             SolidGeometry::Obstacle {
                 shape: SolidShape::Box { min, max },

@@ -4,10 +4,11 @@ use super::series::*;
 use super::*;
 use crate::sim::probes::scaled_series;
 
-/// The far wall's face [m] (5.366H) and the experiment's sensor centre on it [m] (Buchner 2002,
-/// 160 mm; ../shared/validation/buchner_2002_2d_dambreak/SOURCE.txt).
-const WALL_X: f64 = 3.2196;
+/// The experiment's sensor centre on the far wall [m] (Buchner 2002, 160 mm;
+/// ../shared/validation/buchner_2002_2d_dambreak/SOURCE.txt).
 const SENSOR_Z: f64 = 0.16;
+/// The scene's own far-wall probe (0.2H) and the one this case adds at the sensor's height.
+const FAR_WALL_PROBE: &str = "far_wall_0.2H";
 const SENSOR_PROBE: &str = "far_wall_sensor_height";
 
 /// Far-wall pressure at z = 0.2H of the Zhang et al. (2017) dam break against Buchner (2002).
@@ -22,16 +23,27 @@ pub(super) fn buchner(setup: &Setup) -> Result<CaseResult, String> {
     let dx = s.particle_spacing;
     let h = 0.6f64;
     // The experiment's sensor centre is at z = 160 mm = 0.267H, not at the 0.2H the SPH papers
-    // (and the scene's own probe) use: sample there too, to compare like with like.
+    // (and the scene's own probe) use: sample there too, on the same wall, to compare like
+    // with like.
+    let wall_x = s
+        .probes
+        .iter()
+        .find_map(|p| match p {
+            crate::scene::ProbeSpec::Pressure { name, at, .. } if name == FAR_WALL_PROBE => {
+                Some(at[0])
+            }
+            _ => None,
+        })
+        .ok_or("no far_wall_0.2H probe in the scene")?;
     s.probes.push(crate::scene::ProbeSpec::Pressure {
         name: SENSOR_PROBE.into(),
-        at: vec![WALL_X, SENSOR_Z],
+        at: vec![wall_x, SENSOR_Z],
         reference: None,
     });
     let t_scale = (9.81 / h).sqrt();
     let p_scale = 1.0 / (1000.0 * 9.81 * h);
     let (mut app, wall) = run(s, Some(7.0 / t_scale))?;
-    let sim = scaled_series(app.world_mut(), "far_wall_0.2H", t_scale, p_scale)
+    let sim = scaled_series(app.world_mut(), FAR_WALL_PROBE, t_scale, p_scale)
         .ok_or("no far_wall_0.2H probe")?;
     let exp = reference_series(&root.join("assets/reference/buchner2002_far_wall.csv"), 1)?;
     // Arrival: first time p/(ρgH) exceeds 0.2.
