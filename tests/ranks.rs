@@ -12,10 +12,12 @@
 //! its reference speed stay bitwise too.
 //! Probes are the run's, not a rank's: a row of 40 pressure and water-height probes across the
 //! 2D tank (some within a support of a cut, where a neighbour's halo also sees the point) reads
-//! bitwise the same series on 2 and 3 ranks as on one — each point evaluated by its owner.
+//! bitwise the same series on 2 and 3 ranks as on one — each point evaluated by its owner — and
+//! so do ten wall loads (floor, far wall, obstacle face), each particle's share summed in id order.
 //! Broken once: the halo refresh after the kick left out (only the one at the end of the
 //! sub-step) → the 2-rank hash differs from 1 rank's; the probe reduction summing every rank's
-//! value instead of the owner's → "probe h10 differs on 2 ranks".
+//! value instead of the owner's → "probe h10 differs on 2 ranks"; the wall loads' shares
+//! summed as each rank's total in rank order (`sum_f64`) → "probe floor… differs".
 
 mod common;
 
@@ -128,6 +130,33 @@ fn dam_break_against_the_obstacle_2d_is_the_same_on_2_and_3_ranks() {
             reference: None,
         });
     }
+    // Wall loads sum over every rank's particles: on the floor (cut by the slabs), the far
+    // wall and the obstacle's face.
+    let mut wall_load = |name: String, at: Vec<f64>, normal: Vec<f64>, size: f64| {
+        scene.probes.push(ProbeSpec::WallLoad {
+            name,
+            at,
+            normal,
+            size: Some(size),
+            part: Default::default(),
+            reference: None,
+        })
+    };
+    for k in 0..8 {
+        wall_load(
+            format!("floor{k}"),
+            vec![0.1 * k as f64 + 0.05, 0.0],
+            vec![0.0, 1.0],
+            0.1,
+        );
+    }
+    wall_load("far_wall".into(), vec![0.8, 0.05], vec![-1.0, 0.0], 0.1);
+    wall_load(
+        "obstacle_face".into(),
+        vec![0.4, 0.03],
+        vec![-1.0, 0.0],
+        0.04,
+    );
     let runs = same_on_any_rank_count::<2>(scene, 200);
     // The column spreads to the right: the slabs cut at the start no longer balance.
     for (k, ranks) in runs.iter().enumerate().skip(1) {

@@ -21,3 +21,4 @@ pub mod smoothing;
 pub mod summation;
 pub mod vector;
 pub mod viscosity;
+pub mod wall_force;

@@ -27,7 +27,7 @@ pub struct Peer<const D: usize> {
     pub owner: u16,
 }
 
-const FLUID: u16 = u16::MAX;
+pub(super) const FLUID: u16 = u16::MAX;
 
 /// Packs the particles for a pair loop.
 pub fn peers<const D: usize>(parts: &Particles<D>) -> Vec<Peer<D>> {
@@ -166,7 +166,7 @@ fn gather<const D: usize, T: Send + Sync + Copy>(
 ///   dv_i/dt = −Σ_j m_j p* [∂W(h_i)/(Ω_i ρ_i²) + ∂W(h_j)/(Ω_j ρ_j²)] e_ij,
 /// symmetric in i and j, so momentum and (with the energy rate below) total energy are conserved.
 /// A wall particle mirrors i (ρ_j = ρ_i, h_j = h_i, Ω_j = Ω_i, m_j = ρ_i V_j).
-struct GradH<'a> {
+pub(super) struct GradH<'a> {
     h: &'a [f32],
     omega: &'a [f32],
     /// Each particle's kernel at its own h, built once per pass (not once per pair).
@@ -174,7 +174,11 @@ struct GradH<'a> {
 }
 
 impl<'p> GradH<'p> {
-    fn of<const D: usize>(h: &'p [f32], omega: &'p [f32], scheme: &Scheme<D>) -> Option<Self> {
+    pub(super) fn of<const D: usize>(
+        h: &'p [f32],
+        omega: &'p [f32],
+        scheme: &Scheme<D>,
+    ) -> Option<Self> {
         scheme.adaptive().then(|| GradH {
             h,
             omega,
@@ -235,28 +239,71 @@ pub fn momentum_rates<const D: usize>(
     list: &NeighbourList<D>,
     scheme: &Scheme<D>,
 ) -> u64 {
-    let peers = peers(parts);
-    let grad_h = GradH::of(&parts.h, &parts.omega, scheme);
-    let normals = &parts.normal;
-    let h = scheme.kernel.h;
-    let scale = scheme.gradient_scale;
-    gather(&mut parts.acc, &peers, list, Vect::ZERO, |i, me, pairs| {
+    let pass = PressureForce {
+        peers: peers(parts),
+        grad_h: GradH::of(&parts.h, &parts.omega, scheme),
+        normals: &parts.normal,
+        scheme,
+    };
+    gather(
+        &mut parts.acc,
+        &pass.peers,
+        list,
+        Vect::ZERO,
+        |i, me, pairs| pass.acceleration(i, me, pairs, |_| 1.0, |star| star.p_star),
+    )
+}
+
+/// What the pressure term of the momentum equation reads, gathered once per pass.
+pub(super) struct PressureForce<'a, const D: usize> {
+    pub(super) peers: Vec<Peer<D>>,
+    pub(super) grad_h: Option<GradH<'a>>,
+    pub(super) normals: &'a [Vect<D>],
+    pub(super) scheme: &'a Scheme<D>,
+}
+
+impl<const D: usize> PressureForce<'_, D> {
+    /// dv_i/dt from the pairs of i, each taken `weight(j)` times (1 for the momentum equation;
+    /// a wall probe's weights pick its sensor's face) with the pair pressure `pressure(p*)`
+    /// (p* itself but for a wall load's parts, [`LoadPart`]). A weight of exactly 1 leaves the
+    /// sum bit-for-bit as it is without one.
+    #[inline(always)]
+    pub(super) fn acceleration(
+        &self,
+        i: usize,
+        me: &Peer<D>,
+        pairs: &[Pair<D>],
+        weight: impl Fn(usize) -> f32,
+        pressure: impl Fn(&Interface) -> f32,
+    ) -> Vect<D> {
+        let (peers, scheme) = (&self.peers, self.scheme);
+        let scale = scheme.gradient_scale;
         let mut force = Vect::ZERO;
-        if let Some(g) = &grad_h {
+        if let Some(g) = &self.grad_h {
             for pair in pairs {
-                let (star, _, _) = solve_pair(&peers, normals, scheme, me, pair, g.pair_h(i, pair));
+                let k = weight(pair.j as usize);
+                if k == 0.0 {
+                    continue;
+                }
+                let (star, _, _) =
+                    solve_pair(peers, self.normals, scheme, me, pair, g.pair_h(i, pair));
                 let w =
                     g.momentum_weight(i, me, &peers[pair.j as usize], pair, g.other_slope(pair));
-                force += pair.unit * (w * star.p_star);
+                force += pair.unit * (w * pressure(&star) * k);
             }
             return force * -scale;
         }
+        let h = scheme.kernel.h;
         for pair in pairs {
-            let (star, _, vol_j) = solve_pair(&peers, normals, scheme, me, pair, h);
-            force += pair.unit * (pair.dw * vol_j * star.p_star);
+            let k = weight(pair.j as usize);
+            if k == 0.0 {
+                continue;
+            }
+            let (star, _, vol_j) = solve_pair(peers, self.normals, scheme, me, pair, h);
+            force += pair.unit * (pair.dw * vol_j * pressure(&star) * k);
         }
         force * (-2.0 * scale / me.rho)
-    })
+    }
 }
 
 /// dρ/dt = 2ρ_i Σ_j V_j (v_i − v*)·(B_i ∇_i W_ij) (seed eq. 11) for every fluid particle, from the

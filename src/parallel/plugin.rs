@@ -2,10 +2,12 @@
 //! migration and halo gathering around the bin stage, a halo refresh after every pair pass
 //! that a neighbour's values feed, the agreed time step, and diagnostics reduced over ranks.
 
-use super::comm::Collectives;
+use super::comm::{Collectives, u64_words, words_u64};
 use super::halo::{Decomposition, Ranks, mark_halo, migrate_and_gather, refresh, split};
 use crate::scene::{Effect, ProbeSpec, SceneSpec};
-use crate::sim::probes::{Probe, ProbeSeries, energy_where, sample_probes};
+use crate::sim::probes::{
+    Probe, ProbeSeries, energy_where, sample_probes, sum_in_id_order, wall_load_parts,
+};
 use crate::sim::sets::{
     AcousticSchedule, AcousticSystems, AgreeOnStep, CountedParticles, DensitySystems, SphSystems,
 };
@@ -152,7 +154,7 @@ fn initial_energy_over_ranks<const D: usize>(
 
 /// The sample each probe just took, made the run's: a point probe from the rank owning its
 /// point (its halo holds the point's support), the surge front as the largest over ranks, the
-/// energies as sums over owned particles.
+/// energies and wall loads as sums over owned particles.
 fn reduce_probe_samples<const D: usize>(
     st: Res<SphState<D>>,
     d: Res<Decomposition>,
@@ -173,6 +175,26 @@ fn reduce_probe_samples<const D: usize>(
             ProbeSpec::Pressure { at, .. } | ProbeSpec::WaterHeight { at, .. } => {
                 let mine = d.slabs.owner(at[0] as f32) == d.rank();
                 row[0] = d.comm.sum_f64(if mine { row[0] } else { 0.0 });
+            }
+            ProbeSpec::WallLoad { .. } => {
+                // Each rank's shares as (id, value) word triples after a first word saying
+                // whether it holds any of the face's wall.
+                let mine = wall_load_parts(&st, &probe.spec, |i| d.owns(i));
+                let mut words = vec![if mine.is_some() { 1.0 } else { 0.0 }];
+                for &(id, v) in mine.iter().flatten() {
+                    let [a, b] = u64_words(v.to_bits());
+                    words.extend([f32::from_bits(id), a, b]);
+                }
+                let all = d.comm.all_gather(words);
+                let parts = all
+                    .iter()
+                    .flat_map(|w| w[1..].chunks(3))
+                    .map(|c| (c[0].to_bits(), f64::from_bits(words_u64(&c[1..]))));
+                row[0] = if all.iter().any(|w| w[0] != 0.0) {
+                    sum_in_id_order(parts.collect())
+                } else {
+                    f64::NAN
+                };
             }
             ProbeSpec::SurgeFront { .. } => row[0] = d.comm.max_f64(row[0]),
             ProbeSpec::Energy { .. } => {

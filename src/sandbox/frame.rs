@@ -2,6 +2,7 @@
 //! positions and fields, solids, probe series and diagnostics.
 
 use crate::core::particles::Kind;
+use crate::core::wall_force::LoadPart;
 use crate::scene::{Effect, ProbeSpec, ShapeSpec};
 use crate::sim::probes::{Probe, ProbeSeries};
 use crate::sim::{SimClock, SimStatus, SphState};
@@ -157,7 +158,10 @@ pub struct PlotCaption {
 /// empty frame that reads as a broken plot.
 pub fn plot_caption(p: &ProbeView) -> PlotCaption {
     let legend = if p.reference.is_some() {
-        vec![(p.reference_label.clone(), true), ("Sluice".to_string(), false)]
+        vec![
+            (p.reference_label.clone(), true),
+            ("Sluice".to_string(), false),
+        ]
     } else {
         vec![]
     };
@@ -198,15 +202,24 @@ mod tests {
     #[test]
     fn legends_sit_in_the_caption_and_empty_plots_say_why() {
         let c = plot_caption(&probe(vec![[0.0, 0.0], [0.1, 5.0]], true));
-        assert_eq!(c.legend, vec![("experiment".into(), true), ("Sluice".into(), false)]);
+        assert_eq!(
+            c.legend,
+            vec![("experiment".into(), true), ("Sluice".into(), false)]
+        );
         assert_eq!(c.note, None);
-        assert!(plot_caption(&probe(vec![[0.0, 1.0]], false)).legend.is_empty());
-        assert_eq!(plot_caption(&probe(vec![], false)).note.as_deref(), Some("no samples yet"));
+        assert!(
+            plot_caption(&probe(vec![[0.0, 1.0]], false))
+                .legend
+                .is_empty()
+        );
+        assert_eq!(
+            plot_caption(&probe(vec![], false)).note.as_deref(),
+            Some("no samples yet")
+        );
         let waiting = plot_caption(&probe(vec![[0.0, 0.0], [0.2, 0.0]], true));
         assert!(waiting.note.unwrap().contains("not reached"));
     }
 }
-
 
 /// The frame of the app's current state (the host adds its own fields: rates, entities, notice).
 pub fn frame_of<const D: usize>(world: &mut World) -> Frame {
@@ -215,7 +228,11 @@ pub fn frame_of<const D: usize>(world: &mut World) -> Frame {
         .iter(world)
         .map(|(p, s)| {
             let (unit, col) = match &p.spec {
-                ProbeSpec::Pressure { .. } => ("Pa", 0),
+                ProbeSpec::WallLoad {
+                    part: LoadPart::Moment,
+                    ..
+                } => ("", 0),
+                ProbeSpec::Pressure { .. } | ProbeSpec::WallLoad { .. } => ("Pa", 0),
                 ProbeSpec::WaterHeight { .. } | ProbeSpec::SurgeFront { .. } => ("m", 0),
                 ProbeSpec::Energy { .. } => ("J", 3),
             };

@@ -276,6 +276,26 @@ pub enum ProbeSpec {
         #[serde(default, skip_serializing_if = "Option::is_none")]
         reference: Option<ReferenceSpec>,
     },
+    /// The pressure load the water exerts on a sensor face of a wall: the force of the wall
+    /// particles behind the face on the fluid (the momentum equation's own pair terms), along the
+    /// face's `normal` (pointing from the wall into the water), per unit face area. What a
+    /// transducer flush with the wall reads, where `Pressure` interpolates the fluid's state.
+    WallLoad {
+        name: String,
+        /// The sensor's centre, on the face.
+        at: Vec<f64>,
+        /// The face's normal, from the wall into the water (any length).
+        normal: Vec<f64>,
+        /// The sensor face's side [m] (a segment in 2D, a square in 3D); one particle spacing
+        /// when not given.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        size: Option<f64>,
+        /// The load (`Total`, default) or one of its parts, to see where it comes from.
+        #[serde(default, skip_serializing_if = "is_total")]
+        part: crate::core::wall_force::LoadPart,
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        reference: Option<ReferenceSpec>,
+    },
     /// Water height along the vertical line through `at` (horizontal coordinates: 1 in 2D, 2 in 3D).
     WaterHeight {
         name: String,
@@ -293,6 +313,10 @@ pub enum ProbeSpec {
     },
     /// Total kinetic, potential (and internal, for gases) energy.
     Energy { name: String },
+}
+
+fn is_total(p: &crate::core::wall_force::LoadPart) -> bool {
+    *p == crate::core::wall_force::LoadPart::Total
 }
 
 /// Measured data a probe is compared with (drawn over its live plot): a CSV file whose first
@@ -329,6 +353,7 @@ impl ProbeSpec {
     pub fn reference(&self) -> Option<&ReferenceSpec> {
         match self {
             ProbeSpec::Pressure { reference, .. }
+            | ProbeSpec::WallLoad { reference, .. }
             | ProbeSpec::WaterHeight { reference, .. }
             | ProbeSpec::SurgeFront { reference, .. } => reference.as_ref(),
             ProbeSpec::Energy { .. } => None,
@@ -338,6 +363,7 @@ impl ProbeSpec {
     pub fn name(&self) -> &str {
         match self {
             ProbeSpec::Pressure { name, .. }
+            | ProbeSpec::WallLoad { name, .. }
             | ProbeSpec::WaterHeight { name, .. }
             | ProbeSpec::SurgeFront { name, .. }
             | ProbeSpec::Energy { name } => name,

@@ -1,14 +1,15 @@
-//! Probes: wall pressure, water height, surge front and energy, sampled into time series.
+//! Probes: wall pressure, wall load, water height, surge front and energy, sampled into time series.
 
 use super::state::*;
-use crate::core::grid::CellGrid;
+use crate::core::grid::{CellGrid, NeighbourList, build_neighbours_except};
 use crate::core::particles::Particles;
 use crate::core::periodic::displacement;
 use crate::core::scheme::Scheme;
 use crate::core::vector::Vect;
+use crate::core::wall_force::{LoadPart, pressure_forces_of_walls};
 use crate::geometry::SolidShape;
-use crate::scene::ProbeSpec;
 use crate::geometry::solid::SolidGeometry;
+use crate::scene::ProbeSpec;
 use bevy::prelude::*;
 use std::time::Instant;
 
@@ -32,7 +33,11 @@ pub struct ProbeSeries {
 impl ProbeSeries {
     pub fn for_probe(spec: &ProbeSpec) -> Self {
         let columns = match spec {
-            ProbeSpec::Pressure { .. } => vec!["pressure_pa"],
+            ProbeSpec::WallLoad {
+                part: LoadPart::Moment,
+                ..
+            } => vec!["moment"],
+            ProbeSpec::Pressure { .. } | ProbeSpec::WallLoad { .. } => vec!["pressure_pa"],
             ProbeSpec::WaterHeight { .. } => vec!["height_m"],
             ProbeSpec::SurgeFront { .. } => vec!["front_m"],
             ProbeSpec::Energy { .. } => vec!["kinetic_j", "potential_j", "internal_j", "total_j"],
@@ -80,6 +85,126 @@ pub fn pressure_at<const D: usize>(st: &SphState<D>, x: Vect<D>) -> f64 {
     if den > 0.1 { num / den } else { 0.0 }
 }
 
+/// The load of a [`ProbeSpec::WallLoad`] sensor: the pressure force of the wall particles
+/// behind the face on the fluid, along the face's normal, per unit face area.
+///
+/// The face is a segment (2D) or square (3D) of side `size` centred on `at`. The wall lattice
+/// cuts the wall behind it into columns of cross-section dx^(D−1), one per particle of a layer;
+/// a column's load is the force of its particles over its cross-section, and the sensor reads
+/// the mean of the column loads weighted by how much of each column's cross-section lies on its
+/// face — so a sensor smaller than a particle reads the column it sits on, a larger one the
+/// average over the columns it covers, with no step as it moves. NaN when no wall particle
+/// lies behind the face (a normal pointing into the wall instead of out of it).
+pub fn wall_load<const D: usize>(st: &SphState<D>, spec: &ProbeSpec) -> f64 {
+    wall_load_parts(st, spec, |_| true).map_or(f64::NAN, sum_in_id_order)
+}
+
+/// The share of each fluid particle `counted` accepts in [`wall_load`], by particle id (a split
+/// run takes each from the rank that owns it, and sums them all in id order on every rank, so
+/// the load is the same bits on any rank count); `None` when no wall particle this run (or
+/// rank) holds lies behind the face.
+pub fn wall_load_parts<const D: usize>(
+    st: &SphState<D>,
+    spec: &ProbeSpec,
+    counted: impl Fn(usize) -> bool,
+) -> Option<Vec<(u32, f64)>> {
+    let ProbeSpec::WallLoad {
+        at,
+        normal,
+        size,
+        part,
+        ..
+    } = spec
+    else {
+        return None;
+    };
+    let (parts, scheme) = (&st.particles, &st.scheme);
+    let at = Vect::<D>::from_slice(at);
+    let n = Vect::<D>::from_slice(normal);
+    let n = n / n.norm();
+    let tangents = face_tangents(n);
+    let dx = st.dx;
+    let side = size.map_or(dx, |s| s as f32);
+    let offset = |i: usize| displacement(scheme.periodic.as_ref(), at, parts.pos[i]);
+    // The share of particle j's column cross-section on the face, per face area and per column
+    // cross-section; 0 for particles in front of the face.
+    let weight = |j: usize| {
+        let d = offset(j);
+        if d.dot(n) >= 0.0 {
+            return 0.0;
+        }
+        tangents
+            .iter()
+            .fold(1.0 / (side * dx).powi(D as i32 - 1), |w, t| {
+                let c = d.dot(*t);
+                let overlap = (c + 0.5 * dx).min(0.5 * side) - (c - 0.5 * dx).max(-0.5 * side);
+                w * overlap.max(0.0)
+            })
+    };
+    // The fluid particles within a support of the face's wall columns.
+    let reach = scheme.kernel.support()
+        + if scheme.adaptive() {
+            st.grid.cell_size
+        } else {
+            0.0
+        };
+    let near = |i: usize| {
+        let d = offset(i);
+        d.dot(n).abs() < reach
+            && tangents
+                .iter()
+                .all(|t| d.dot(*t).abs() < 0.5 * (side + dx) + reach)
+    };
+    // A face with no wall behind it (its normal pointing into the wall, or off any wall) has
+    // no load to read: None (NaN), not a dry sensor's 0.
+    if !(0..parts.len()).any(|j| !parts.kind[j].is_fluid() && weight(j) > 0.0) {
+        return None;
+    }
+    let unlisted: Vec<bool> = (0..parts.len())
+        .map(|i| !(parts.kind[i].is_fluid() && counted(i) && near(i)))
+        .collect();
+    let mut list = NeighbourList::default();
+    build_neighbours_except(
+        parts,
+        &st.grid,
+        &scheme.kernel,
+        scheme.adaptive(),
+        &unlisted,
+        &mut list,
+    );
+    let forces = pressure_forces_of_walls(parts, &list, scheme, |i| !unlisted[i], weight, *part);
+    Some(
+        forces
+            .into_iter()
+            .map(|(i, f)| (parts.id[i], f.dot(n) as f64))
+            .collect(),
+    )
+}
+
+/// Σ of the values in the order of their ids: the same bits whichever ranks contributed them.
+pub fn sum_in_id_order(mut parts: Vec<(u32, f64)>) -> f64 {
+    parts.sort_unstable_by_key(|p| p.0);
+    parts.iter().map(|p| p.1).sum()
+}
+
+/// D − 1 orthonormal vectors across `n`: the coordinate axes other than the one most along `n`,
+/// made orthogonal to `n` and to each other (for an axis-aligned face, the face's own axes).
+fn face_tangents<const D: usize>(n: Vect<D>) -> Vec<Vect<D>> {
+    let along = (0..D)
+        .max_by(|&a, &b| n[a].abs().total_cmp(&n[b].abs()))
+        .unwrap_or(0);
+    let mut tangents: Vec<Vect<D>> = Vec::with_capacity(D.saturating_sub(1));
+    for k in (0..D).filter(|&k| k != along) {
+        let mut t = Vect::<D>::ZERO;
+        t[k] = 1.0;
+        for u in std::iter::once(n).chain(tangents.iter().copied()) {
+            t -= u * t.dot(u);
+        }
+        tangents.push(t / t.norm());
+    }
+    tangents
+}
+
 /// Wet length along the vertical line through horizontal position `at`: the parts of the line
 /// where the kernel-interpolated fluid fraction φ is at least one half. φ is sampled every dx/2
 /// and each crossing of ½ is placed by linear interpolation between the two samples around it,
@@ -105,7 +230,11 @@ pub fn water_height_at<const D: usize>(st: &SphState<D>, at: &[f64]) -> f64 {
         })
         .collect();
     let step = step as f64;
-    let mut wet = if phi.first().is_some_and(|&p| p >= 0.5) { 0.5 * step } else { 0.0 };
+    let mut wet = if phi.first().is_some_and(|&p| p >= 0.5) {
+        0.5 * step
+    } else {
+        0.0
+    };
     for w in phi.windows(2) {
         let (a, b) = (w[0], w[1]);
         wet += match (a >= 0.5, b >= 0.5) {
@@ -221,6 +350,7 @@ pub fn sample_probes<const D: usize>(
 pub fn sample<const D: usize>(st: &SphState<D>, spec: &ProbeSpec) -> Vec<f64> {
     match spec {
         ProbeSpec::Pressure { at, .. } => vec![pressure_at(st, Vect::from_slice(at))],
+        ProbeSpec::WallLoad { .. } => vec![wall_load(st, spec)],
         ProbeSpec::WaterHeight { at, .. } => vec![water_height_at(st, at)],
         ProbeSpec::SurgeFront { axis, .. } => vec![surge_front(st, *axis)],
         ProbeSpec::Energy { .. } => {
@@ -270,4 +400,3 @@ pub fn refill_probes(
     }
     commands.remove_resource::<RestoredProbes>();
 }
-

@@ -24,6 +24,26 @@ pub(super) fn check(s: &SceneSpec) -> Check {
         }
         match p {
             ProbeSpec::Pressure { at, .. } => finite_vec(&format!("{f}.at"), at, d)?,
+            ProbeSpec::WallLoad {
+                at, normal, size, ..
+            } => {
+                finite_vec(&format!("{f}.at"), at, d)?;
+                finite_vec(&format!("{f}.normal"), normal, d)?;
+                if normal.iter().all(|c| *c == 0.0) {
+                    return Err(FieldError::new(
+                        format!("{f}.normal"),
+                        "the face's normal must not be zero",
+                    ));
+                }
+                if let Some(size) = size
+                    && !(size.is_finite() && *size > 0.0)
+                {
+                    return Err(FieldError::new(
+                        format!("{f}.size"),
+                        "the sensor's side must be a positive length in metres",
+                    ));
+                }
+            }
             ProbeSpec::WaterHeight { at, .. } => {
                 if d < 2 {
                     return Err(FieldError::new(

@@ -10,6 +10,11 @@ const SENSOR_Z: f64 = 0.16;
 /// The scene's own far-wall probe (0.2H) and the one this case adds at the sensor's height.
 const FAR_WALL_PROBE: &str = "far_wall_0.2H";
 const SENSOR_PROBE: &str = "far_wall_sensor_height";
+/// Wall loads at the two heights: (probe, z [m]).
+const LOAD_PROBES: [(&str, f64); 2] = [
+    ("far_wall_load_0.2H", 0.12),
+    ("far_wall_load_sensor_height", SENSOR_Z),
+];
 
 /// Far-wall pressure at z = 0.2H of the Zhang et al. (2017) dam break against Buchner (2002).
 pub(super) fn buchner(setup: &Setup) -> Result<CaseResult, String> {
@@ -40,6 +45,14 @@ pub(super) fn buchner(setup: &Setup) -> Result<CaseResult, String> {
         at: vec![wall_x, SENSOR_Z],
         reference: None,
     });
+    // What the wall feels at both heights: its pressure force per face area (issue 13 item 4).
+    for (name, z) in LOAD_PROBES {
+        s.probes.push(wall_load_probe(
+            name.into(),
+            vec![wall_x, z],
+            vec![-1.0, 0.0],
+        ));
+    }
     let t_scale = (9.81 / h).sqrt();
     let p_scale = 1.0 / (1000.0 * 9.81 * h);
     let (mut app, wall) = run(s, Some(7.0 / t_scale))?;
@@ -57,6 +70,23 @@ pub(super) fn buchner(setup: &Setup) -> Result<CaseResult, String> {
         .ok_or("no sensor-height probe")?;
     let sensor_rms = rms_difference(&moving_average(&at_sensor, 0.2), &exp, 2.5..=6.0);
     let sensor_mean = mean_difference(&at_sensor, &exp, 3.0..=5.5);
+    let mut load_rows = vec![];
+    for ((name, _), label) in LOAD_PROBES.iter().zip(["z = 0.2H", "z = 0.267H"]) {
+        let load =
+            scaled_series(app.world_mut(), name, t_scale, p_scale).ok_or("no wall load probe")?;
+        load_rows.push(Metric::reported(
+            format!("wall load at {label}: RMS of load difference, 2.5 ≤ T ≤ 6"),
+            rms_difference(&moving_average(&load, 0.2), &exp, 2.5..=6.0),
+            "",
+            "the wall particles' pressure force on the water per face area (one spacing), where the rows above interpolate the fluid's pressure at the face",
+        ));
+        load_rows.push(Metric::reported(
+            format!("wall load at {label}: mean p/(ρgH) difference, 3 ≤ T ≤ 5.5"),
+            mean_difference(&load, &exp, 3.0..=5.5),
+            "",
+            "as above",
+        ));
+    }
     Ok(CaseResult {
         id: "buchner",
         title: "Far-wall pressure at z = 0.2H, 2D dam break (H = 0.6 m)".into(),
@@ -111,7 +141,10 @@ pub(super) fn buchner(setup: &Setup) -> Result<CaseResult, String> {
                 "",
                 "as above; hydrostatics alone would put it 0.067 below the 0.2H figure",
             ),
-        ],
+        ]
+        .into_iter()
+        .chain(load_rows)
+        .collect(),
         particles: particles(&app),
         dx,
         wall_s: wall,

@@ -39,6 +39,20 @@ pub(super) fn lobovsky(setup: &Setup) -> Result<CaseResult, String> {
             at: vec![WALL_X - inside, *z],
             reference: None,
         });
+        s.probes.push(wall_load_probe(
+            format!("sensor{}_load", k + 1),
+            vec![WALL_X, *z],
+            vec![-1.0, 0.0],
+        ));
+        // The same face's kernel moment: how much of the load is the water crowding the wall.
+        s.probes.push(crate::scene::ProbeSpec::WallLoad {
+            name: format!("sensor{}_moment", k + 1),
+            at: vec![WALL_X, *z],
+            normal: vec![-1.0, 0.0],
+            size: None,
+            part: crate::core::wall_force::LoadPart::Moment,
+            reference: None,
+        });
     }
     let h = 0.3f64;
     let t_scale = (9.81 / h).sqrt();
@@ -108,19 +122,44 @@ pub(super) fn lobovsky(setup: &Setup) -> Result<CaseResult, String> {
                 "the run's own acoustic ringing at this sensor (probes sampled at 2 kHz; the experiment at 20 kHz)",
             )
         });
-        let inner = scaled_series(app.world_mut(), &format!("{probe}_inside"), t_scale, p_scale)
-            .ok_or(format!("no {probe}_inside probe"))?;
+        // The same sensor read two more ways: where the peer samples, and as the wall's force.
+        for (suffix, label, reason, noise_reason) in [
+            (
+                "inside",
+                "1.5 h inside the face",
+                "the same load where the peer samples",
+                "as above, at the peer's sampling point",
+            ),
+            (
+                "load",
+                "wall load",
+                "what a flush transducer reads: the wall particles' pressure force on the water per face area (one spacing), where the rows above interpolate the fluid's pressure",
+                "as above",
+            ),
+        ] {
+            let name = format!("{probe}_{suffix}");
+            let other = scaled_series(app.world_mut(), &name, t_scale, p_scale)
+                .ok_or(format!("no {name} probe"))?;
+            metrics.push(Metric::reported(
+                format!("{title}, {label}: mean p/(ρgH) difference, 3 ≤ T ≤ 5.5"),
+                mean_difference(&other, &exp, 3.0..=5.5),
+                "",
+                reason,
+            ));
+            metrics.push(Metric::reported(
+                format!("{title}, {label}: noise"),
+                high_frequency_rms(&other, 3.0..=5.5, 0.2),
+                "",
+                noise_reason,
+            ));
+        }
+        let moment = scaled_series(app.world_mut(), &format!("{probe}_moment"), t_scale, 1.0)
+            .ok_or(format!("no {probe}_moment probe"))?;
         metrics.push(Metric::reported(
-            format!("{title}, 1.5 h inside the face: mean p/(ρgH) difference, 3 ≤ T ≤ 5.5"),
-            mean_difference(&inner, &exp, 3.0..=5.5),
+            format!("{title}, the wall's kernel moment as the water sees it: mean, 3 ≤ T ≤ 5.5"),
+            window_mean(&moment, 3.0..=5.5),
             "",
-            "the same load where the peer samples",
-        ));
-        metrics.push(Metric::reported(
-            format!("{title}, 1.5 h inside the face: noise"),
-            high_frequency_rms(&inner, 3.0..=5.5, 0.2),
-            "",
-            "as above, at the peer's sampling point",
+            "1 on a resting lattice (tests/wall_load.rs); above 1 the water crowds the wall and the wall load exceeds the fluid's pressure by that factor (docs/decisions.md, \"What the wall feels\")",
         ));
         curves.push(Curve::simulated(&label, sim).in_panel(*title));
         curves.push(Curve::reference("Lobovský (2014)", thin(exp, 2000)).in_panel(*title));

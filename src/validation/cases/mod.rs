@@ -13,8 +13,8 @@ mod wall_noise;
 
 pub(crate) use super::{CaseResult, Curve, Metric, NetCount};
 use crate::scene::{SceneSpec, load_scene};
-use crate::sim::{SimStatus, run_headless};
 use crate::session::headless_app;
+use crate::sim::{SimStatus, run_headless};
 pub(crate) use bevy::prelude::*;
 use std::path::Path;
 use std::time::Instant;
@@ -44,6 +44,23 @@ pub struct Setup<'a> {
 pub(super) fn scene(setup: &Setup, file: &str, own: &[String]) -> Result<SceneSpec, String> {
     let all: Vec<String> = own.iter().chain(setup.overrides).cloned().collect();
     load_scene(&setup.root.join("scenes").join(file), &all).map_err(|e| e.to_string())
+}
+
+/// A wall-load probe (the wall's pressure force per face area, what a flush transducer reads)
+/// on a face of one particle spacing: the sources give no sensor size.
+pub(super) fn wall_load_probe(
+    name: String,
+    at: Vec<f64>,
+    normal: Vec<f64>,
+) -> crate::scene::ProbeSpec {
+    crate::scene::ProbeSpec::WallLoad {
+        name,
+        at,
+        normal,
+        size: None,
+        part: Default::default(),
+        reference: None,
+    }
 }
 
 /// How the error of a run that blew up starts (a study records such runs instead of stopping).

@@ -19,13 +19,24 @@ const SENSORS: [(&str, usize, &str); 4] = [
     ("P7", 7, "P7, box top, x = 0.7235 m"),
 ];
 
+/// Wall loads beside the point probes: (probe, sensor centre, face normal into the water).
+const LOADS: [(&str, [f64; 3], [f64; 3]); 2] = [
+    ("P1_load", [0.8245, 0.471, 0.021], [1.0, 0.0, 0.0]),
+    ("P5_load", [0.8035, 0.471, 0.161], [0.0, 0.0, 1.0]),
+];
+
 pub(super) fn spheric(setup: &Setup) -> Result<CaseResult, String> {
     let dx = if setup.quick { 0.05 } else { 0.03 };
-    let s = scene(
+    let mut s = scene(
         setup,
         "spheric_test2_3d.ron",
         &[format!("particle_spacing={dx}")],
     )?;
+    // What the box feels at P1 (front face) and P5 (top): its pressure force per face area.
+    for (name, at, normal) in LOADS {
+        s.probes
+            .push(wall_load_probe(name.into(), at.to_vec(), normal.to_vec()));
+    }
     let dx = s.particle_spacing;
     let h = 0.55f64;
     let t_scale = (9.81 / h).sqrt();
@@ -104,6 +115,21 @@ pub(super) fn spheric(setup: &Setup) -> Result<CaseResult, String> {
         ));
         curves.push(Curve::simulated(&label, sim).in_panel(title));
         curves.push(Curve::reference("Kleefsman et al. (2005)", exp).in_panel(title));
+    }
+    for (probe, window, column) in [
+        ("P1_load", 1.0 * t_scale..=1.5 * t_scale, 1),
+        ("P5_load", 2.0..=5.0, 5),
+    ] {
+        let load = scaled_series(app.world_mut(), probe, t_scale, p_scale)
+            .ok_or(format!("no {probe} probe"))?;
+        let exp = scaled(reference_series(&file, column)?, p_scale);
+        let (lo, hi) = (*window.start(), *window.end());
+        metrics.push(Metric::reported(
+            format!("{probe}: wall load, mean p/(ρgH) difference, {:.2} ≤ T ≤ {:.2}", lo, hi),
+            mean_difference(&load, &exp, window),
+            "",
+            "what a flush transducer reads: the box particles' pressure force on the water per face area (one spacing square), where the metric above interpolates the fluid's pressure at the face",
+        ));
     }
     Ok(CaseResult {
         id: "spheric",
