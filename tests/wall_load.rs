@@ -98,6 +98,46 @@ fn a_still_tank_2d_carries_its_water_on_the_floor_and_holds_it_at_the_sides() {
     assert_within_1_percent(&loads);
 }
 
+/// An obstacle's lattice is stretched to fit its bounds (`lattice_step`): a box on the floor
+/// 15.45 dx wide is 15 columns 1.03 dx apart. Its top face carries the water above it,
+/// ρ0 g (H − 0.1 m), within the same 1 % — centred on a column, between two, and over several
+/// (each face at least 5 dx from the box's edges, so the flat-wall lattice sum holds there).
+/// Measured −0.5 % on all three. Broken once (2026-12-21): the columns taken dx wide, as the
+/// probe did before → the face centred on a column +2.47 % (fails: it reads that column's
+/// 1.03 dx of load as dx's), between two −0.61 %, the wide one +0.01 % (there a dx-wide
+/// column's missing width and the gaps beside it cancel, as they nearly do at SPHERIC's P1).
+#[test]
+fn a_stretched_box_top_carries_the_water_above_it() {
+    let mut scene = common::scene("hydrostatic_2d.ron", &[]);
+    scene.obstacles.push(
+        ron::from_str(r#"(name: "box", shape: Box(min: [0.4, 0.0], max: [0.5545, 0.1]))"#).unwrap(),
+    );
+    // Water around and over the box, each block on its own lattice from its corner.
+    scene.fluid_blocks = [
+        "(min: [0.0, 0.0], max: [0.4, 0.5])",
+        "(min: [0.56, 0.0], max: [1.0, 0.5])",
+        "(min: [0.4, 0.1], max: [0.56, 0.5])",
+    ]
+    .iter()
+    .map(|b| ron::from_str(b).unwrap())
+    .collect();
+    let (step, load) = (0.1545 / 15.0, 1000.0 * 9.81 * 0.4);
+    let column = 0.4 + 7.5 * step;
+    let probes = faces(&[
+        ("box_column", &[column, 0.1], &[0.0, 1.0], None, load),
+        (
+            "box_between",
+            &[column + 0.5 * step, 0.1],
+            &[0.0, 1.0],
+            None,
+            load,
+        ),
+        ("box_wide", &[column, 0.1], &[0.0, 1.0], Some(0.05), load),
+    ]);
+    let loads = last_loads(scene, 1.0, probes);
+    assert_within_1_percent(&loads);
+}
+
 /// The load's parts: on a resting lattice the wall's kernel moment (`LoadPart::Moment`, unit
 /// pressure on every wall pair) is 1 within 1 % — the lattice-normalised gradient makes a
 /// uniform pressure's pair force exactly p per unit area. The load from the particles' own

@@ -67,8 +67,7 @@ impl<const D: usize> SolidShape<D> {
         let mut counts = [0usize; D];
         let mut step = [dx; D];
         for k in 0..D {
-            counts[k] = ((hi[k] - lo[k]) / dx).round().max(1.0) as usize;
-            step[k] = (hi[k] - lo[k]) / counts[k] as f32;
+            (counts[k], step[k]) = lattice_step(hi[k] - lo[k], dx);
         }
         let mut out = Vec::new();
         for idx in crate::core::lattice::lattice_indices(counts) {
@@ -83,6 +82,14 @@ impl<const D: usize> SolidShape<D> {
         }
         (out, step.iter().product())
     }
+}
+
+/// How many lattice points of spacing about `dx` fill `extent` along one axis, and their
+/// spacing, stretched to `extent / count` so the points end half a spacing inside both ends.
+/// Solids are built on it, and the wall-load probe reads a wall particle's spacing from it.
+pub fn lattice_step(extent: f32, dx: f32) -> (usize, f32) {
+    let count = (extent / dx).round().max(1.0) as usize;
+    (count, extent / count as f32)
 }
 
 fn polygon_distance(v: &[[f32; 2]], p: [f32; 2]) -> f32 {

@@ -3,6 +3,7 @@
 //! into the material, the face to put it back on, and a boundary particle's face normal.
 
 use super::SolidShape;
+use super::shape::lattice_step;
 use crate::core::vector::Vect;
 
 /// What a solid is, for leak checks and drawing.
@@ -241,6 +242,27 @@ impl<const D: usize> SolidInfo<D> {
         } else {
             Vect::ZERO
         }
+    }
+
+    /// The spacing along each axis of the boundary lattice at `p` (one of the solid's boundary
+    /// particles, at its place when built) for a scene of spacing `dx`: an obstacle's lattice
+    /// is stretched to fit its bounds, a tank's wall layers are `dx` apart across the wall and
+    /// on the interior's stretched spacing along it (`lattice_step`, as the builder lays them).
+    pub fn lattice_spacing(&self, p: Vect<D>, dx: f32) -> Vect<D> {
+        let (lo, hi) = match &self.geometry {
+            SolidGeometry::Tank { interior, .. }
+            | SolidGeometry::Obstacle {
+                shape: interior, ..
+            } => interior.bounds(),
+        };
+        let tank = matches!(self.geometry, SolidGeometry::Tank { .. });
+        let mut step = Vect::<D>::splat(dx);
+        for k in 0..D {
+            if !tank || (lo[k]..=hi[k]).contains(&p[k]) {
+                step[k] = lattice_step(hi[k] - lo[k], dx).1;
+            }
+        }
+        step
     }
 }
 

@@ -4,12 +4,12 @@ use super::spec::*;
 use crate::core::eos::{Eos, EquationOfState};
 use crate::core::kernel::Kernel;
 use crate::core::lattice::lattice_indices;
+use crate::core::lattice_sums::{lattice_moment, lattice_sigma};
 use crate::core::particles::{Kind, Particles};
 use crate::core::periodic::PeriodicBox;
 use crate::core::scheme::{Cfl, Scheme, SolidMotion};
-use crate::core::lattice_sums::{lattice_moment, lattice_sigma};
 use crate::core::vector::Vect;
-use crate::geometry::{SealedFaces, SolidShape};
+use crate::geometry::{SealedFaces, SolidShape, shape::lattice_step};
 
 pub use crate::geometry::solid::{SolidGeometry, SolidInfo};
 
@@ -229,8 +229,7 @@ fn tank_axis(
     layers: usize,
     high_layers: bool,
 ) -> Vec<(f32, bool, f32)> {
-    let n = ((max - min) / dx).round().max(1.0) as usize;
-    let step = (max - min) / n as f32;
+    let (n, step) = lattice_step(max - min, dx);
     let mut out = Vec::new();
     for l in (0..layers).rev() {
         out.push((min - (l as f32 + 0.5) * dx, true, dx));
@@ -262,17 +261,13 @@ pub fn build_particles<const D: usize>(s: &SceneSpec) -> (Particles<D>, Vec<Soli
 
     for b in &s.fluid_blocks {
         let (lo, hi): (Vect<D>, Vect<D>) = (vect(&b.min), vect(&b.max));
-        let mut counts = [0usize; D];
-        for k in 0..D {
-            counts[k] = ((hi[k] - lo[k]) / dx).round().max(1.0) as usize;
-        }
         let v = b.velocity.as_deref().map(vect::<D>).unwrap_or(Vect::ZERO);
         // The block is filled exactly: a length that is not a multiple of dx gets a spacing
         // stretched by under dx/(2n), never particles past its faces (at dx = 5 cm the SPHERIC
         // column's 1.228 m would otherwise end 2.2 cm inside the far wall and be blown off it).
-        let mut step = Vect::<D>::ZERO;
+        let (mut counts, mut step) = ([0usize; D], Vect::<D>::ZERO);
         for k in 0..D {
-            step[k] = (hi[k] - lo[k]) / counts[k] as f32;
+            (counts[k], step[k]) = lattice_step(hi[k] - lo[k], dx);
         }
         let block_volume: f32 = step.0.iter().product();
         // ĝ in f64: sqrt(g²) = |g| exactly, so an axis-aligned gravity gives ĝ = ±1 exactly.

@@ -5,6 +5,7 @@
 pub mod app;
 pub mod effects;
 pub mod entities;
+pub mod face;
 pub mod plugin;
 pub mod probes;
 pub mod sets;

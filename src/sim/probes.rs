@@ -1,8 +1,9 @@
 //! Probes: wall pressure, wall load, water height, surge front and energy, sampled into time series.
 
+use super::face::{column_share, face_tangents};
 use super::state::*;
 use crate::core::grid::{CellGrid, NeighbourList, build_neighbours_except};
-use crate::core::particles::Particles;
+use crate::core::particles::{Kind, Particles};
 use crate::core::periodic::displacement;
 use crate::core::scheme::Scheme;
 use crate::core::vector::Vect;
@@ -89,12 +90,13 @@ pub fn pressure_at<const D: usize>(st: &SphState<D>, x: Vect<D>) -> f64 {
 /// behind the face on the fluid, along the face's normal, per unit face area.
 ///
 /// The face is a segment (2D) or square (3D) of side `size` centred on `at`. The wall lattice
-/// cuts the wall behind it into columns of cross-section dx^(D−1), one per particle of a layer;
-/// a column's load is the force of its particles over its cross-section, and the sensor reads
-/// the mean of the column loads weighted by how much of each column's cross-section lies on its
-/// face — so a sensor smaller than a particle reads the column it sits on, a larger one the
-/// average over the columns it covers, with no step as it moves. NaN when no wall particle
-/// lies behind the face (a normal pointing into the wall instead of out of it).
+/// cuts the wall behind it into columns, one per particle of a layer, each as wide as the
+/// lattice's own spacing there (`super::face::column_share`); a column's load is the force of
+/// its particles over its cross-section, and the sensor reads the mean of the column loads
+/// weighted by how much of each column's cross-section lies on its face — so a sensor smaller
+/// than a particle reads the column it sits on, a larger one the average over the columns it
+/// covers, with no step as it moves. NaN when no wall particle lies behind the face (a normal
+/// pointing into the wall instead of out of it).
 pub fn wall_load<const D: usize>(st: &SphState<D>, spec: &ProbeSpec) -> f64 {
     wall_load_parts(st, spec, |_| true).map_or(f64::NAN, sum_in_id_order)
 }
@@ -126,22 +128,19 @@ pub fn wall_load_parts<const D: usize>(
     let dx = st.dx;
     let side = size.map_or(dx, |s| s as f32);
     let offset = |i: usize| displacement(scheme.periodic.as_ref(), at, parts.pos[i]);
-    // The share of particle j's column cross-section on the face, per face area and per column
-    // cross-section; 0 for particles in front of the face.
-    let weight = |j: usize| {
-        let d = offset(j);
-        if d.dot(n) >= 0.0 {
-            return 0.0;
+    // The share of wall particle j's column on the face, the column as wide as j's own lattice
+    // spacing (a stretched obstacle lattice's columns are wider or narrower than dx).
+    let weight = |j: usize| match parts.kind[j] {
+        Kind::Fluid => 0.0,
+        Kind::Boundary(o) => {
+            let solid = o as usize;
+            let built_at = parts.pos[j] - st.solid_offsets.get(solid).copied().unwrap_or_default();
+            let spacing = st.solids[solid].lattice_spacing(built_at, dx);
+            column_share(offset(j), n, &tangents, spacing, side)
         }
-        tangents
-            .iter()
-            .fold(1.0 / (side * dx).powi(D as i32 - 1), |w, t| {
-                let c = d.dot(*t);
-                let overlap = (c + 0.5 * dx).min(0.5 * side) - (c - 0.5 * dx).max(-0.5 * side);
-                w * overlap.max(0.0)
-            })
     };
-    // The fluid particles within a support of the face's wall columns.
+    // The fluid particles within a support of the face's wall columns (a column is at most
+    // 1.5 dx wide: `lattice_step` rounds to the nearest count).
     let reach = scheme.kernel.support()
         + if scheme.adaptive() {
             st.grid.cell_size
@@ -153,11 +152,11 @@ pub fn wall_load_parts<const D: usize>(
         d.dot(n).abs() < reach
             && tangents
                 .iter()
-                .all(|t| d.dot(*t).abs() < 0.5 * (side + dx) + reach)
+                .all(|t| d.dot(*t).abs() < 0.5 * side + dx + reach)
     };
     // A face with no wall behind it (its normal pointing into the wall, or off any wall) has
     // no load to read: None (NaN), not a dry sensor's 0.
-    if !(0..parts.len()).any(|j| !parts.kind[j].is_fluid() && weight(j) > 0.0) {
+    if !(0..parts.len()).any(|j| weight(j) > 0.0) {
         return None;
     }
     let unlisted: Vec<bool> = (0..parts.len())
@@ -185,24 +184,6 @@ pub fn wall_load_parts<const D: usize>(
 pub fn sum_in_id_order(mut parts: Vec<(u32, f64)>) -> f64 {
     parts.sort_unstable_by_key(|p| p.0);
     parts.iter().map(|p| p.1).sum()
-}
-
-/// D − 1 orthonormal vectors across `n`: the coordinate axes other than the one most along `n`,
-/// made orthogonal to `n` and to each other (for an axis-aligned face, the face's own axes).
-fn face_tangents<const D: usize>(n: Vect<D>) -> Vec<Vect<D>> {
-    let along = (0..D)
-        .max_by(|&a, &b| n[a].abs().total_cmp(&n[b].abs()))
-        .unwrap_or(0);
-    let mut tangents: Vec<Vect<D>> = Vec::with_capacity(D.saturating_sub(1));
-    for k in (0..D).filter(|&k| k != along) {
-        let mut t = Vect::<D>::ZERO;
-        t[k] = 1.0;
-        for u in std::iter::once(n).chain(tangents.iter().copied()) {
-            t -= u * t.dot(u);
-        }
-        tangents.push(t / t.norm());
-    }
-    tangents
 }
 
 /// Wet length along the vertical line through horizontal position `at`: the parts of the line

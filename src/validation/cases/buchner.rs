@@ -2,6 +2,7 @@
 
 use super::series::*;
 use super::*;
+use crate::core::wall_force::LoadPart;
 use crate::sim::probes::scaled_series;
 
 /// The experiment's sensor centre on the far wall [m] (Buchner 2002, 160 mm;
@@ -51,6 +52,7 @@ pub(super) fn buchner(setup: &Setup) -> Result<CaseResult, String> {
             name.into(),
             vec![wall_x, z],
             vec![-1.0, 0.0],
+            LoadPart::Total,
         ));
     }
     let t_scale = (9.81 / h).sqrt();

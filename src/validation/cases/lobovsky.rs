@@ -3,6 +3,7 @@
 
 use super::series::*;
 use super::*;
+use crate::core::wall_force::LoadPart;
 use crate::sim::probes::scaled_series;
 
 const SENSORS: [(&str, &str); 4] = [
@@ -39,20 +40,16 @@ pub(super) fn lobovsky(setup: &Setup) -> Result<CaseResult, String> {
             at: vec![WALL_X - inside, *z],
             reference: None,
         });
-        s.probes.push(wall_load_probe(
-            format!("sensor{}_load", k + 1),
-            vec![WALL_X, *z],
-            vec![-1.0, 0.0],
-        ));
-        // The same face's kernel moment: how much of the load is the water crowding the wall.
-        s.probes.push(crate::scene::ProbeSpec::WallLoad {
-            name: format!("sensor{}_moment", k + 1),
-            at: vec![WALL_X, *z],
-            normal: vec![-1.0, 0.0],
-            size: None,
-            part: crate::core::wall_force::LoadPart::Moment,
-            reference: None,
-        });
+        // The load, and the same face's kernel moment: how much of it is the water crowding
+        // the wall.
+        for (what, part) in [("load", LoadPart::Total), ("moment", LoadPart::Moment)] {
+            s.probes.push(wall_load_probe(
+                format!("sensor{}_{what}", k + 1),
+                vec![WALL_X, *z],
+                vec![-1.0, 0.0],
+                part,
+            ));
+        }
     }
     let h = 0.3f64;
     let t_scale = (9.81 / h).sqrt();

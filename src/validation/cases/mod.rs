@@ -46,19 +46,20 @@ pub(super) fn scene(setup: &Setup, file: &str, own: &[String]) -> Result<SceneSp
     load_scene(&setup.root.join("scenes").join(file), &all).map_err(|e| e.to_string())
 }
 
-/// A wall-load probe (the wall's pressure force per face area, what a flush transducer reads)
-/// on a face of one particle spacing: the sources give no sensor size.
+/// A wall-load probe (the wall's pressure force per face area, what a flush transducer reads;
+/// or its `part`) on a face of one particle spacing: the sources give no sensor size.
 pub(super) fn wall_load_probe(
     name: String,
     at: Vec<f64>,
     normal: Vec<f64>,
+    part: crate::core::wall_force::LoadPart,
 ) -> crate::scene::ProbeSpec {
     crate::scene::ProbeSpec::WallLoad {
         name,
         at,
         normal,
         size: None,
-        part: Default::default(),
+        part,
         reference: None,
     }
 }

@@ -3,6 +3,7 @@
 
 use super::series::*;
 use super::*;
+use crate::core::wall_force::LoadPart;
 use crate::sim::probes::scaled_series;
 
 /// (probe, column in assets/reference/spheric_test2.csv, panel title).
@@ -34,8 +35,12 @@ pub(super) fn spheric(setup: &Setup) -> Result<CaseResult, String> {
     )?;
     // What the box feels at P1 (front face) and P5 (top): its pressure force per face area.
     for (name, at, normal) in LOADS {
-        s.probes
-            .push(wall_load_probe(name.into(), at.to_vec(), normal.to_vec()));
+        s.probes.push(wall_load_probe(
+            name.into(),
+            at.to_vec(),
+            normal.to_vec(),
+            LoadPart::Total,
+        ));
     }
     let dx = s.particle_spacing;
     let h = 0.55f64;
