@@ -19,7 +19,6 @@
 mod common;
 use sluice::core::wall_force::LoadPart;
 use sluice::scene::{ProbeSpec, SceneSpec};
-use sluice::sim::probes::{Probe, ProbeSeries};
 
 fn load(name: &str, at: Vec<f64>, normal: Vec<f64>, size: Option<f64>) -> ProbeSpec {
     ProbeSpec::WallLoad {
@@ -44,16 +43,11 @@ fn last_loads(
         .collect();
     scene.probes.extend(probes.into_iter().map(|(p, _)| p));
     let mut app = common::run(scene, Some(t), |_| {});
-    let world = app.world_mut();
-    let mut q = world.query::<(&Probe, &ProbeSeries)>();
     expected
         .into_iter()
         .map(|(name, e)| {
-            let (_, s) = q
-                .iter(world)
-                .find(|(p, _)| p.spec.name() == name)
-                .expect("the probe");
-            (name, s.rows.last().unwrap()[0], e)
+            let last = common::probe_rows(&mut app, &name).last().unwrap()[0];
+            (name, last, e)
         })
         .collect()
 }
@@ -160,14 +154,7 @@ fn a_still_floor_s_kernel_moment_is_one_and_its_own_pressure_load_the_weight() {
         });
     }
     let mut app = common::run(scene, Some(1.0), |_| {});
-    let world = app.world_mut();
-    let mut q = world.query::<(&Probe, &ProbeSeries)>();
-    let mut last = |name: &str| {
-        q.iter(world)
-            .find(|(p, _)| p.spec.name() == name)
-            .map(|(_, s)| s.rows.last().unwrap()[0])
-            .unwrap()
-    };
+    let mut last = |name: &str| common::probe_rows(&mut app, name).last().unwrap()[0];
     let (moment, own) = (last("moment"), last("own"));
     let expected = 1000.0 * 9.81 * (0.5 - 0.5 * 0.01);
     println!("kernel moment {moment:.4}, own-pressure load {own:.1} Pa against {expected:.1} Pa");
@@ -190,13 +177,8 @@ fn a_face_turned_into_the_wall_reads_nan() {
         None,
     ));
     let mut app = common::run(scene, Some(0.02), |_| {});
-    let world = app.world_mut();
-    let mut q = world.query::<(&Probe, &ProbeSeries)>();
-    let (_, s) = q
-        .iter(world)
-        .find(|(p, _)| p.spec.name() == "floor_reversed")
-        .expect("the probe");
-    assert!(s.rows.iter().all(|r| r[0].is_nan()), "{:?}", &s.rows[..3]);
+    let rows = common::probe_rows(&mut app, "floor_reversed");
+    assert!(rows.iter().all(|r| r[0].is_nan()), "{:?}", &rows[..3]);
 }
 
 #[test]

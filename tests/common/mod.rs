@@ -5,6 +5,7 @@ use bevy::ecs::schedule::{ScheduleLabel, Schedules};
 use bevy::prelude::*;
 use sluice::scene::{SceneSpec, load_scene};
 use sluice::session::headless_app;
+use sluice::sim::probes::{Probe, ProbeSeries};
 use sluice::sim::{SimStatus, run_headless};
 use std::path::Path;
 
@@ -15,6 +16,16 @@ pub fn scene(name: &str, overrides: &[&str]) -> SceneSpec {
         .join(name);
     let overrides: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
     load_scene(&path, &overrides).unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// The rows the probe called `name` sampled in `app`; panics if there is no such probe.
+pub fn probe_rows(app: &mut App, name: &str) -> Vec<Vec<f64>> {
+    let world = app.world_mut();
+    let mut q = world.query::<(&Probe, &ProbeSeries)>();
+    q.iter(world)
+        .find(|(p, _)| p.spec.name() == name)
+        .map(|(_, s)| s.rows.clone())
+        .unwrap_or_else(|| panic!("no probe {name}"))
 }
 
 /// Runs `scene` headless to `until` (or its end), calling `each` after every advection step;
