@@ -9,7 +9,7 @@
 //! Also: the ranks partition the particles (each owned once), the slabs rebalance when the
 //! loads drift past the threshold, and moving obstacles (prescribed motion), a periodic box
 //! (Taylor–Green, wrapping across the slab seam) and particle shifting in a flow faster than
-//! its reference speed stay bitwise too.
+//! its reference speed stay bitwise too, and so does the eddy viscosity of `Turbulence`.
 //! Probes are the run's, not a rank's: a row of 40 pressure and water-height probes across the
 //! 2D tank (some within a support of a cut, where a neighbour's halo also sees the point) reads
 //! bitwise the same series on 2 and 3 ranks as on one — each point evaluated by its owner — and
@@ -203,4 +203,21 @@ fn shifting_in_a_fast_flow_is_the_same_on_2_and_3_ranks() {
         ],
     );
     same_on_any_rank_count::<3>(scene, 200);
+}
+
+/// Turbulence: each pair's viscosity averages both particles' eddy viscosities, so a halo copy
+/// must carry its owner's ν_t (refreshed after the correction's set, where it is computed), and
+/// the viscous time step is the whole run's largest ν_t. Broken once (2026-12-22): the eddy
+/// viscosity computed after the halo refresh (in `SphSystems::Forces`) → "2 ranks (rank 0)
+/// after 200 steps differ from one rank".
+#[test]
+fn turbulence_is_the_same_on_2_and_3_ranks() {
+    let scene = common::scene(
+        "dam_break_obstacle_2d.ron",
+        &[
+            "particle_spacing=0.02",
+            r#"effects=["Gravity","Viscosity","KernelCorrection","Turbulence"]"#,
+        ],
+    );
+    same_on_any_rank_count::<2>(scene, 200);
 }

@@ -3,7 +3,9 @@
 //! what the panel promises to the simulation host that runs the headless app:
 //! - a parameter change reaches the scheme at once and does not restart the run;
 //! - an effect toggle adds or removes exactly that effect's systems and carries the particle
-//!   state across bitwise (same state hash, same time);
+//!   state across bitwise (same state hash, same time), and one the loader would refuse in that
+//!   scene (Turbulence without Viscosity) is refused with its reason (broken once, 2026-12-22:
+//!   the toggle without the loader's check → the scene held Turbulence → fails);
 //! - a dragged obstacle moves and its boundary particles carry its velocity;
 //! - adding/deleting an obstacle restarts with it; saving writes RON that loads back to the same
 //!   scene (a round trip); a scene that fails validation is refused with the field named;
@@ -18,7 +20,7 @@ use sluice::output::checkpoint::state_hash;
 use sluice::sandbox::reload::SceneWatch;
 use sluice::sandbox::{Param, SandboxCommand, SandboxPlugin, SimHost, SimLink};
 use sluice::scene::{Effect, MotionSpec, ObstacleSpec, ShapeSpec, load_scene};
-use sluice::sim::effects::systems_of;
+use sluice::sim::effect_systems::systems_of;
 use sluice::sim::{SimStatus, SphState};
 use std::time::Duration;
 
@@ -162,6 +164,11 @@ fn effect_toggles_change_the_schedule_and_carry_the_state() {
     }
     assert!(names.iter().any(|n| n.contains("riemann_momentum")));
     assert!(!h.scene().effects.contains(&Effect::Viscosity));
+    // Turbulence without Viscosity is a scene the loader refuses: so does the toggle.
+    h.apply(SandboxCommand::SetEffect(Effect::Turbulence, true));
+    assert!(!h.scene().effects.contains(&Effect::Turbulence));
+    let notice = h.notice.clone().unwrap_or_default();
+    assert!(notice.contains("Turbulence"), "notice: {notice}");
 }
 
 #[test]

@@ -7,9 +7,9 @@
 mod common;
 use bevy::prelude::*;
 use sluice::scene::Effect;
-use sluice::sim::effects::systems_of;
-use sluice::sim::WorkCounters;
 use sluice::session::headless_app;
+use sluice::sim::WorkCounters;
+use sluice::sim::effect_systems::systems_of;
 
 fn app_for(effects: &str) -> App {
     app_of(
@@ -46,7 +46,7 @@ fn scene_naming(effect: Effect) -> (&'static str, Vec<String>) {
             "particle_spacing=0.02",
             vec!["Gravity".to_owned(), name],
         ),
-        Effect::ParticleShifting => (
+        Effect::ParticleShifting | Effect::Turbulence => (
             "taylor_green_2d.ron",
             "particle_spacing=0.05",
             vec!["Viscosity".to_owned(), name],

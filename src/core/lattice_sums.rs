@@ -45,6 +45,25 @@ pub fn lattice_moment<const D: usize>(kernel: &Kernel, dx: f32) -> f32 {
     ((m as f64 * 1e6).round() / 1e6) as f32
 }
 
+/// The stress a no-slip wall's particles put on a fluid lattice sliding over it at U, through
+/// the viscous term's wall pairs (src/core/viscosity.rs: image velocity, `close_pair`·h in the
+/// denominator), as a multiple of μU/(dx/2), the stress of a linear profile from the face to the
+/// first particle row. Fluid rows at (k + ½)dx above the face, wall rows at (m + ½)dx below it,
+/// so a pair's normal offset is n dx (n = k + m + 1 ≥ 1), met by n (k, m) pairs; the stress per
+/// face area is 4μU dx^(D+1) Σ dw/(r + ε) over those pairs. The wall function divides by it so
+/// that the wall pairs carry the log law's stress, not 0.89 of it (cubic spline, h = 1.3 dx).
+pub fn wall_shear_factor<const D: usize>(kernel: &Kernel, dx: f32, close_pair: f32) -> f32 {
+    let eps = close_pair * kernel.h;
+    let sum = lattice_sum::<D>(kernel, dx, |x0, r| {
+        let n = (x0 / dx).round();
+        if n < 1.0 {
+            return 0.0;
+        }
+        n as f64 * -(kernel.derivative(r) as f64) / (r + eps) as f64
+    });
+    2.0 * dx * dx * sum
+}
+
 #[cfg(test)]
 mod tests {
     //! Contract: the lattice sums are the numbers the docs quote (worked independently in
@@ -62,6 +81,17 @@ mod tests {
         assert!((lattice_moment::<3>(&k3, dx) - 0.993484).abs() < 2e-5);
         assert!((lattice_sigma::<2>(&k2, dx) - 0.999947).abs() < 2e-5);
         assert!((lattice_sigma::<3>(&k3, dx) - 0.997262).abs() < 2e-5);
+    }
+
+    #[test]
+    fn a_no_slip_wall_carries_0_89_of_the_linear_profile_stress() {
+        // Worked independently in Python (the pair sum of the doc comment): 0.891564 (2D),
+        // 0.895309 (3D), with the viscous term's ε = 0.01 h.
+        let dx = 0.01;
+        let k2 = Kernel::new(KernelKind::CubicSpline, 2, 1.3 * dx);
+        let k3 = Kernel::new(KernelKind::CubicSpline, 3, 1.3 * dx);
+        assert!((wall_shear_factor::<2>(&k2, dx, 0.01) - 0.891564).abs() < 2e-5);
+        assert!((wall_shear_factor::<3>(&k3, dx, 0.01) - 0.895309).abs() < 2e-5);
     }
 
     #[test]

@@ -43,6 +43,9 @@ pub struct Particles<const D: usize> {
     pub acc_prior: Vec<Vect<D>>,
     /// Kernel gradient correction matrices B_i (identity when correction is off).
     pub correction: Vec<Mat<D>>,
+    /// Eddy viscosity ν_t [m²/s] of the sub-particle-scale turbulence (src/core/turbulence.rs),
+    /// added to the fluid's own in the viscous term; zero unless the scene names `Turbulence`.
+    pub eddy_viscosity: Vec<f32>,
     /// Smoothing length of each particle: the scene's h everywhere unless it names
     /// `AdaptiveSmoothingLength` (src/core/smoothing.rs), which solves it from the density.
     pub h: Vec<f32>,
@@ -90,6 +93,7 @@ impl<const D: usize> Particles<D> {
         self.energy_rate.push(0.0);
         self.acc_prior.push(Vect::ZERO);
         self.correction.push(Mat::IDENTITY);
+        self.eddy_viscosity.push(0.0);
         self.normal.push(Vect::ZERO);
         self.h.push(0.0);
         self.omega.push(1.0);
@@ -122,6 +126,7 @@ impl<const D: usize> Particles<D> {
         gather(&mut self.energy_rate, order);
         gather(&mut self.acc_prior, order);
         gather(&mut self.correction, order);
+        gather(&mut self.eddy_viscosity, order);
         gather(&mut self.normal, order);
         gather(&mut self.h, order);
         gather(&mut self.omega, order);

@@ -8,8 +8,8 @@ use super::vector::{Mat, Vect};
 /// Words in one particle's record of dimension `D`.
 pub const fn record_len(d: usize) -> usize {
     // pos, vel, acc, acc_prior, normal: d each; correction: d²; rho, pressure, c, energy, mass,
-    // kind, id, drho, energy_rate, h, omega: one each.
-    5 * d + d * d + 11
+    // kind, id, drho, energy_rate, h, omega, eddy_viscosity: one each.
+    5 * d + d * d + 12
 }
 
 fn kind_word(k: Kind) -> f32 {
@@ -51,6 +51,7 @@ impl<const D: usize> Particles<D> {
             self.energy_rate[i],
             self.h[i],
             self.omega[i],
+            self.eddy_viscosity[i],
         ]);
     }
 
@@ -77,6 +78,7 @@ impl<const D: usize> Particles<D> {
         self.energy_rate[i] = next();
         self.h[i] = next();
         self.omega[i] = next();
+        self.eddy_viscosity[i] = next();
     }
 
     /// Appends the particle `rec` describes.
@@ -131,6 +133,7 @@ mod tests {
             p.energy_rate[i] = 2.0 * f;
             p.h[i] = 0.013;
             p.omega[i] = 0.97;
+            p.eddy_viscosity[i] = 1e-5 * f;
         }
         p
     }

@@ -2,10 +2,15 @@
 
 use super::eos::Eos;
 use super::kernel::Kernel;
+use super::lattice_sums::wall_shear_factor;
 use super::periodic::PeriodicBox;
 use super::riemann::{PairScheme, RiemannOptions};
 use super::vector::Vect;
 use serde::{Deserialize, Serialize};
+
+/// ε/h of the viscous pair term's r + ε: keeps close pairs finite without changing the
+/// well-resolved ones (src/core/viscosity.rs).
+pub const CLOSE_PAIR: f32 = 0.01;
 
 /// How the momentum equation's kernel gradient is normalised.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
@@ -71,6 +76,9 @@ pub struct Scheme<const D: usize> {
     /// η of h_i = η (m_i/ρ_i)^(1/d) when the scene names `AdaptiveSmoothingLength`
     /// (src/core/smoothing.rs); `None`: every particle has the kernel's fixed h.
     pub adaptive_eta: Option<f32>,
+    /// The sub-particle-scale turbulence model when the scene names `Turbulence`
+    /// (src/core/turbulence.rs).
+    pub turbulence: Option<TurbulenceModel>,
 }
 
 impl<const D: usize> Scheme<D> {
@@ -82,5 +90,59 @@ impl<const D: usize> Scheme<D> {
     #[inline]
     pub fn adaptive(&self) -> bool {
         self.adaptive_eta.is_some()
+    }
+
+    /// `kernel` and `eos` with no effect switched on, the default CFL numbers, a unit
+    /// reference speed and unit lattice sums: the start of the core's unit tests' schemes.
+    #[cfg(test)]
+    pub fn bare(kernel: Kernel, eos: Eos) -> Self {
+        Self {
+            kernel,
+            eos,
+            riemann: RiemannOptions::default(),
+            pair_scheme: PairScheme::default(),
+            gravity: Vect::ZERO,
+            pressure_floor: 0.0,
+            conductivity: 0.0,
+            viscosity: 0.0,
+            cfl: Cfl {
+                advection: 0.25,
+                acoustic: 0.6,
+                viscous: 0.125,
+            },
+            reference_velocity: 1.0,
+            solids: vec![],
+            lattice_sigma: 1.0,
+            gradient_scale: 1.0,
+            periodic: None,
+            adaptive_eta: None,
+            turbulence: None,
+        }
+    }
+}
+
+/// The sub-particle-scale turbulence model of `Turbulence` (src/core/turbulence.rs): its
+/// constants, from the scene.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TurbulenceModel {
+    /// C_s Δ [m], Δ the particle spacing.
+    pub eddy_length: f32,
+    /// Depth of a solid's first particle layer behind its face [m]: a fluid particle's distance
+    /// from the face is its distance from that layer less this.
+    pub wall_depth: f32,
+    /// The wall pairs' stress as a multiple of the linear profile's
+    /// ([`wall_shear_factor`]).
+    pub wall_shear: f32,
+}
+
+impl TurbulenceModel {
+    /// The model of a scene with Smagorinsky constant `smagorinsky` and particle spacing `dx`
+    /// (every solid's first layer is laid half a spacing behind its face).
+    pub fn new<const D: usize>(smagorinsky: f32, dx: f32, kernel: &Kernel) -> Self {
+        Self {
+            eddy_length: smagorinsky * dx,
+            wall_depth: 0.5 * dx,
+            wall_shear: wall_shear_factor::<D>(kernel, dx, CLOSE_PAIR),
+        }
     }
 }

@@ -68,7 +68,10 @@ fn density_at<const D: usize>(
 ) -> (f32, f32) {
     let xi = parts.pos[i];
     let inv_c2 = 1.0 / (parts.c[i] * parts.c[i]).max(f32::MIN_POSITIVE);
-    let (mut sf, mut sf_h) = (parts.mass[i] * kernel.value(0.0), parts.mass[i] * kernel.dh(0.0));
+    let (mut sf, mut sf_h) = (
+        parts.mass[i] * kernel.value(0.0),
+        parts.mass[i] * kernel.dh(0.0),
+    );
     let (mut sw, mut sw_h) = (0.0f32, 0.0f32);
     let support = kernel.support();
     grid.for_each_near(xi, |j| {
@@ -90,7 +93,8 @@ fn density_at<const D: usize>(
                 sf_h += parts.mass[j] * w_h;
             }
             Kind::Boundary(owner) => {
-                let v = parts.mass[j] / parts.rho[j] * (1.0 + wall_lift(scheme, owner, d / r, r) * inv_c2);
+                let v = parts.mass[j] / parts.rho[j]
+                    * (1.0 + wall_lift(scheme, owner, d / r, r) * inv_c2);
                 sw += v * w;
                 sw_h += v * w_h;
             }
@@ -175,12 +179,10 @@ mod tests {
     //! under 0.1 % at η = 2 in 1D), Ω within 1 % of 1 (a uniform lattice's sum hardly
     //! depends on h); and for a lattice stretched ×2 it returns h = 2η dx, ρ halved.
     use super::*;
-    use crate::core::eos::{EquationOfState, Eos};
+    use crate::core::eos::{Eos, EquationOfState};
     use crate::core::grid::sort_by_cell;
     use crate::core::kernel::KernelKind;
     use crate::core::periodic::PeriodicBox;
-    use crate::core::riemann::RiemannOptions;
-    use crate::core::scheme::Cfl;
 
     fn periodic_line(n: usize, dx: f32, rho: f32, h0: f32) -> (Particles<1>, Scheme<1>) {
         let mut p = Particles::<1>::default();
@@ -189,34 +191,19 @@ mod tests {
             p.push(Kind::Fluid, x, Vect::ZERO, rho, 1.0, 1.0, 1.0, rho * dx);
         }
         p.set_smoothing_length(h0);
+        let eos = Eos {
+            law: EquationOfState::IdealGas { gamma: 1.4 },
+            rho0: rho,
+            c0: 1.0,
+        };
         let scheme = Scheme {
-            kernel: Kernel::new(KernelKind::CubicSpline, 1, h0),
-            eos: Eos {
-                law: EquationOfState::IdealGas { gamma: 1.4 },
-                rho0: rho,
-                c0: 1.0,
-            },
-            riemann: RiemannOptions::default(),
-            pair_scheme: Default::default(),
-            gravity: Vect::ZERO,
-            pressure_floor: 0.0,
-            conductivity: 0.0,
-            viscosity: 0.0,
-            cfl: Cfl {
-                advection: 0.25,
-                acoustic: 0.6,
-                viscous: 0.125,
-            },
-            reference_velocity: 1.0,
-            solids: vec![],
-            lattice_sigma: 1.0,
-            gradient_scale: 1.0,
             periodic: Some(PeriodicBox {
                 lo: Vect::ZERO,
                 len: Vect::splat(n as f32 * dx),
                 wraps: [true],
             }),
             adaptive_eta: Some(2.0),
+            ..Scheme::bare(Kernel::new(KernelKind::CubicSpline, 1, h0), eos)
         };
         (p, scheme)
     }
@@ -231,8 +218,16 @@ mod tests {
             assert_eq!((rep.unconverged, rep.outgrown), (0, 0));
             let rho_exact = 1.0 * 0.01 / dx;
             for i in 0..p.len() {
-                assert!((p.h[i] / (2.0 * dx) - 1.0).abs() < 1e-3, "h {} at dx {dx}", p.h[i]);
-                assert!((p.rho[i] / rho_exact - 1.0).abs() < 1e-3, "rho {}", p.rho[i]);
+                assert!(
+                    (p.h[i] / (2.0 * dx) - 1.0).abs() < 1e-3,
+                    "h {} at dx {dx}",
+                    p.h[i]
+                );
+                assert!(
+                    (p.rho[i] / rho_exact - 1.0).abs() < 1e-3,
+                    "rho {}",
+                    p.rho[i]
+                );
                 assert!((p.omega[i] - 1.0).abs() < 0.01, "omega {}", p.omega[i]);
             }
         }

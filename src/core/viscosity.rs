@@ -1,12 +1,17 @@
-//! Laminar viscous acceleration (Morris et al. 1997 form), no-slip at walls, evaluated once per
+//! Viscous acceleration (Morris et al. 1997 form), no-slip at walls, evaluated once per
 //! advection step and held in `acc_prior` during the acoustic sub-steps.
 //!
-//! dv_i/dt = (2μ/ρ_i) Σ_j V_j (v_i − v_j) (dW/dr)/(r + 0.01h); a wall neighbour mirrors the
-//! velocity (v_j = 2u_wall − v_i), which is the no-slip condition.
+//! dv_i/dt = ((μ_i + μ_j)/ρ_i) Σ_j V_j (v_i − v_j) (dW/dr)/(r + 0.01h) with μ_k = μ + ρ_k ν_t,k,
+//! the fluid's viscosity plus a particle's eddy viscosity (zero without `Turbulence`,
+//! src/core/turbulence.rs); the pair's force is then equal and opposite. A wall neighbour
+//! mirrors the velocity (v_j = 2u_wall − v_i), which is the no-slip condition, and takes the
+//! fluid particle's own μ_i; under `Turbulence` the part of its pair term along the face takes
+//! the law of the wall's viscosity instead (`log_law_viscosity`).
 
 use super::grid::NeighbourList;
 use super::particles::{Kind, Particles};
-use super::scheme::Scheme;
+use super::scheme::{CLOSE_PAIR, Scheme, TurbulenceModel};
+use super::turbulence::wall_friction;
 use super::vector::Vect;
 use rayon::prelude::*;
 
@@ -17,8 +22,13 @@ pub fn viscous_acceleration<const D: usize>(
     scheme: &Scheme<D>,
 ) -> u64 {
     let mu = scheme.viscosity;
-    // The 0.01h keeps close pairs finite without changing the well-resolved ones.
-    let eps = 0.01 * scheme.h();
+    let rho0 = scheme.eos.rho0;
+    if mu <= 0.0 {
+        // Nothing to add (the plugin runs only with a positive μ; this keeps w finite).
+        parts.acc_prior.iter_mut().for_each(|a| *a = Vect::ZERO);
+        return 0;
+    }
+    let eps = CLOSE_PAIR * scheme.h();
     let mut out = std::mem::take(&mut parts.acc_prior);
     {
         let parts = &*parts;
@@ -31,15 +41,36 @@ pub fn viscous_acceleration<const D: usize>(
                     return;
                 }
                 let v_i = parts.vel[i];
+                let mu_i = mu + parts.rho[i] * parts.eddy_viscosity[i];
+                // The wall's tangential viscosity: the log law's (Turbulence) or the fluid's own.
+                let mu_wall = scheme.turbulence.map_or(mu_i, |model| {
+                    parts.rho[i] * log_law_viscosity(parts, list, i, &model, mu / rho0)
+                });
+                // Each pair's viscosity as a multiple of 2μ: exactly 1 without Turbulence, so
+                // the laminar sums are what they were before it, to the bit.
+                let (w_i, w_wall) = (mu_i / (2.0 * mu), mu_wall / (2.0 * mu));
                 let mut sum = Vect::ZERO;
                 for pair in list.of(i) {
                     let j = pair.j as usize;
-                    let v_j = match parts.kind[j] {
-                        Kind::Fluid => parts.vel[j],
-                        Kind::Boundary(_) => parts.vel[j] * 2.0 - v_i,
-                    };
-                    let vol_j = parts.mass[j] / parts.rho[j];
-                    sum += (v_i - v_j) * (vol_j * pair.dw / (pair.r + eps));
+                    let k = parts.volume(j) * pair.dw / (pair.r + eps);
+                    match parts.kind[j] {
+                        Kind::Fluid => {
+                            let w_j = (mu + parts.rho[j] * parts.eddy_viscosity[j]) / (2.0 * mu);
+                            sum += (v_i - parts.vel[j]) * ((w_i + w_j) * k);
+                        }
+                        Kind::Boundary(_) => {
+                            let rel = v_i - (parts.vel[j] * 2.0 - v_i);
+                            if w_wall == w_i {
+                                sum += rel * (2.0 * w_i * k);
+                            } else {
+                                // The log law acts along the face, the fluid's μ_i across it.
+                                let n = parts.normal[j];
+                                let across = n * rel.dot(n);
+                                sum +=
+                                    across * (2.0 * w_i * k) + (rel - across) * (2.0 * w_wall * k);
+                            }
+                        }
+                    }
                 }
                 // dW/dr = −dw, hence the minus sign: the term relaxes v_i toward its neighbours.
                 *a = sum * (-2.0 * mu / parts.rho[i]);
@@ -47,4 +78,143 @@ pub fn viscous_acceleration<const D: usize>(
     }
     parts.acc_prior = out;
     list.pair_count() as u64
+}
+
+/// The viscosity of fluid particle `i`'s wall pairs along the face under `Turbulence`: the one
+/// with which they carry the law of the wall's stress ρ u_τ² (src/core/turbulence.rs), u_τ from
+/// i's speed along its nearest wall neighbour's face and its distance from it. The pairs carry
+/// `wall_shear` × μ u_t/(dx/2) on a lattice, so μ_w = ρ (u_τ²/u_t)(dx/2)/`wall_shear`, dx/2
+/// (`wall_depth`) being the first row's offset the lattice factor was summed for: each row of
+/// a log profile then gives the same stress. A particle nearer than half that offset is taken
+/// at half of it (a particle crowding the face does not make the wall stick). ν where no wall
+/// is near.
+fn log_law_viscosity<const D: usize>(
+    parts: &Particles<D>,
+    list: &NeighbourList<D>,
+    i: usize,
+    model: &TurbulenceModel,
+    nu: f32,
+) -> f32 {
+    let nearest = list
+        .of(i)
+        .iter()
+        .filter(|pair| !parts.kind[pair.j as usize].is_fluid())
+        .min_by(|a, b| a.r.total_cmp(&b.r));
+    let Some(pair) = nearest else {
+        return nu;
+    };
+    let j = pair.j as usize;
+    let n = parts.normal[j];
+    let y = (pair.unit * pair.r).dot(n).abs() - model.wall_depth;
+    let rel = parts.vel[i] - parts.vel[j];
+    let u_t = (rel - n * rel.dot(n)).norm();
+    let friction = wall_friction(u_t, y.max(0.5 * model.wall_depth), nu);
+    friction * model.wall_depth / model.wall_shear
+}
+
+#[cfg(test)]
+mod tests {
+    //! Contract: under `Turbulence`, water over a floor with the log law's profile
+    //! u(y) = (u_τ/κ) ln(E y u_τ/ν) (u_τ = 0.1 m/s, rows at y⁺ = 500 and up) feels the floor's
+    //! stress ρ u_τ² on each column, to f32 rounding (1e-3 relative: the lattice factor is the
+    //! same pair sum, and the fluid pairs' forces cancel across a column of a flow uniform along
+    //! the floor). Without it the same floor pulls with the laminar no-slip stress, bounded by
+    //! the lattice factor and the two wall-reaching rows' speeds. Broken once: the lattice factor left out (`wall_shear` = 1) → the
+    //! stress reads 0.89 ρ u_τ² → fails.
+    use super::*;
+    use crate::core::eos::{Eos, EquationOfState};
+    use crate::core::grid::{build_neighbours, sort_by_cell};
+    use crate::core::kernel::{Kernel, KernelKind};
+    use crate::core::lattice_sums::wall_shear_factor;
+
+    const DX: f32 = 0.01;
+    const NU: f32 = 1e-6;
+    const U_TAU: f32 = 0.1;
+
+    fn log_profile(y: f32) -> f32 {
+        U_TAU / 0.41 * (9.8 * y * U_TAU / NU).ln()
+    }
+
+    /// x-force per unit floor length on the fluid column at the middle of a 41-column strip of
+    /// 8 rows over 3 wall rows.
+    fn column_stress(turbulent: bool) -> f32 {
+        let rho = 1000.0;
+        let mut p = Particles::<2>::default();
+        for c in 0..41 {
+            let x = (c as f32 + 0.5) * DX;
+            for k in 0..8 {
+                let y = (k as f32 + 0.5) * DX;
+                let v = Vect([log_profile(y), 0.0]);
+                p.push(
+                    Kind::Fluid,
+                    Vect([x, y]),
+                    v,
+                    rho,
+                    0.0,
+                    1.0,
+                    0.0,
+                    rho * DX * DX,
+                );
+            }
+            for m in 0..3 {
+                let y = -(m as f32 + 0.5) * DX;
+                p.push(
+                    Kind::Boundary(0),
+                    Vect([x, y]),
+                    Vect::ZERO,
+                    rho,
+                    0.0,
+                    1.0,
+                    0.0,
+                    rho * DX * DX,
+                );
+                let i = p.len() - 1;
+                p.normal[i] = Vect([0.0, 1.0]);
+            }
+        }
+        let kernel = Kernel::new(KernelKind::CubicSpline, 2, 1.3 * DX);
+        let eos = Eos {
+            law: EquationOfState::default(),
+            rho0: rho,
+            c0: 20.0,
+        };
+        let scheme = Scheme {
+            viscosity: rho * NU,
+            turbulence: turbulent.then(|| TurbulenceModel::new::<2>(0.12, DX, &kernel)),
+            ..Scheme::bare(kernel, eos)
+        };
+        let grid = sort_by_cell(&mut p, kernel.support(), None);
+        let mut list = NeighbourList::default();
+        build_neighbours(&p, &grid, &kernel, false, &mut list);
+        viscous_acceleration(&mut p, &list, &scheme);
+        let mid = 20.5 * DX;
+        let force: f64 = (0..p.len())
+            .filter(|&i| p.kind[i].is_fluid() && (p.pos[i].0[0] - mid).abs() < 0.1 * DX)
+            .map(|i| (p.mass[i] * p.acc_prior[i].0[0]) as f64)
+            .sum();
+        (force / DX as f64) as f32
+    }
+
+    #[test]
+    fn a_log_profile_feels_the_floor_s_log_law_stress() {
+        let expected = -1000.0 * U_TAU * U_TAU;
+        let turbulent = column_stress(true);
+        assert!(
+            (turbulent / expected - 1.0).abs() < 1e-3,
+            "stress {turbulent} Pa against the log law's {expected}"
+        );
+        // Laminar: the lattice factor times μ/(dx/2) times a mean of the speeds of the two rows
+        // the wall pairs reach (weighted by their pair sums), so between the first row's and the
+        // second's: 0.369 to 0.417 Pa, 27 times less than the log law's.
+        let laminar = -column_stress(false);
+        let kernel = Kernel::new(KernelKind::CubicSpline, 2, 1.3 * DX);
+        let per_speed = wall_shear_factor::<2>(&kernel, DX, CLOSE_PAIR) * 1000.0 * NU / (0.5 * DX);
+        let (first, second) = (log_profile(0.5 * DX), log_profile(1.5 * DX));
+        assert!(
+            laminar >= per_speed * first * 0.999 && laminar <= per_speed * second * 1.001,
+            "laminar stress {laminar} Pa, not within {} to {}",
+            per_speed * first,
+            per_speed * second
+        );
+    }
 }

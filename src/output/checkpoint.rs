@@ -50,7 +50,8 @@ struct SplitPart {
     cuts: Vec<usize>,
 }
 
-const VERSION: u32 = 3;
+/// 4: particle records carry the eddy viscosity.
+const VERSION: u32 = 4;
 
 /// The checkpoint file of `rank` of a run split across ranks (each writes its own), or of the
 /// whole run.

@@ -14,14 +14,13 @@ use super::solids::{set_solid_velocity, solid_offsets, solid_velocities, transla
 use crate::core::riemann::Dissipation;
 use crate::output::checkpoint;
 use crate::scene::{MotionSpec, SceneSpec, to_ron, validate};
-use crate::sim::entities::{ParticleEntities, ParticleMirror, ParticleState};
 use crate::session::headless_app;
+use crate::sim::entities::{ParticleEntities, ParticleMirror, ParticleState};
 use crate::sim::{SimClock, SimStatus};
 use bevy::prelude::*;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::time::Instant;
-
 
 /// Counters at the previous frame, for rates over the last interval.
 pub(super) struct CountersAtLastFrame {
@@ -209,7 +208,12 @@ impl SimHost {
                 if on {
                     scene.effects.push(e);
                 }
-                self.rebuild_carrying_state(scene);
+                // A combination the loader refuses (Turbulence without Viscosity, say) is
+                // refused here too, with the loader's reason.
+                match validate::validate(&scene) {
+                    Ok(()) => self.rebuild_carrying_state(scene),
+                    Err(e) => self.notice = Some(format!("refused: {}: {}", e.field, e.reason)),
+                }
             }
             SandboxCommand::AddObstacle(o) => {
                 let mut scene = self.edited_scene();
@@ -345,7 +349,4 @@ impl SimHost {
             self.notice = Some(msg);
         }
     }
-
-
 }
-

@@ -7,7 +7,7 @@ use crate::core::lattice::lattice_indices;
 use crate::core::lattice_sums::{lattice_moment, lattice_sigma};
 use crate::core::particles::{Kind, Particles};
 use crate::core::periodic::PeriodicBox;
-use crate::core::scheme::{Cfl, Scheme, SolidMotion};
+use crate::core::scheme::{Cfl, Scheme, SolidMotion, TurbulenceModel};
 use crate::core::vector::Vect;
 use crate::geometry::{SealedFaces, SolidShape, shape::lattice_step};
 
@@ -169,6 +169,10 @@ pub fn scheme<const D: usize>(s: &SceneSpec, solids: &[SolidInfo<D>]) -> Scheme<
             .effects
             .contains(&Effect::AdaptiveSmoothingLength)
             .then_some(s.smoothing_ratio as f32),
+        turbulence: s
+            .effects
+            .contains(&Effect::Turbulence)
+            .then(|| TurbulenceModel::new::<D>(s.fluid.smagorinsky as f32, dr.dx, &kernel)),
     }
 }
 

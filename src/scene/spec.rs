@@ -104,6 +104,15 @@ pub struct FluidSpec {
     /// (Price 2008, J. Comput. Phys. 227, 10040; α_u = 1 there).
     #[serde(default)]
     pub conductivity: f64,
+    /// Smagorinsky constant C_s of the eddy viscosity ν_t = (C_s dx)² |S|, read only when
+    /// `effects` names `Turbulence`; 0.12, the default, is Dalrymple & Rogers (2006)'s, which
+    /// DualSPHysics ships for its sub-particle-scale model.
+    #[serde(default = "default_smagorinsky")]
+    pub smagorinsky: f64,
+}
+
+fn default_smagorinsky() -> f64 {
+    0.12
 }
 
 /// Optional physics a scene can ask for.
@@ -128,10 +137,14 @@ pub enum Effect {
     /// changes several-fold. Density comes from the summation, so it replaces
     /// `DensityReinitialisation`.
     AdaptiveSmoothingLength,
+    /// A Smagorinsky eddy viscosity added to `Viscosity`'s, from each particle's resolved strain
+    /// rate (src/core/turbulence.rs): the momentum that eddies below the particle spacing carry
+    /// and dissipate in a turbulent flow. Needs `Viscosity`.
+    Turbulence,
 }
 
 impl Effect {
-    pub const ALL: [Effect; 9] = [
+    pub const ALL: [Effect; 10] = [
         Effect::Gravity,
         Effect::Viscosity,
         Effect::KernelCorrection,
@@ -141,6 +154,7 @@ impl Effect {
         Effect::ParticleShifting,
         Effect::PressureFloor,
         Effect::AdaptiveSmoothingLength,
+        Effect::Turbulence,
     ];
 }
 

@@ -11,6 +11,7 @@ use crate::core::rates::energy_rates;
 use crate::core::shifting::shift_particles;
 use crate::core::smoothing::solve_smoothing_lengths;
 use crate::core::summation::reinitialise_density;
+use crate::core::turbulence::update_eddy_viscosity;
 use crate::core::vector::{Mat, Vect};
 use crate::core::viscosity::viscous_acceleration;
 use crate::scene::{Effect, SceneSpec};
@@ -20,7 +21,7 @@ use std::time::Instant;
 
 /// What an effect brings to an app: its systems (its `Plugin`) and the particle data only it
 /// writes. One list, [`plugin_for`], maps each [`Effect`] to its plugin; scheduling, the data
-/// reset and [`systems_of`] all go through it.
+/// reset and `effect_systems::systems_of` all go through it.
 pub trait EffectPlugin<const D: usize>: Send + Sync + 'static {
     /// Adds the effect's systems to `app`.
     fn install(&self, app: &mut App);
@@ -86,6 +87,12 @@ effect_plugin!(
     }
 );
 effect_plugin!(
+    /// The Smagorinsky eddy viscosity of each fluid particle, once per advection step before
+    /// the viscous term that adds it; zeroed without it (else the last one would be kept).
+    TurbulencePlugin,
+    clears: |st| st.particles.eddy_viscosity.iter_mut().for_each(|n| *n = 0.0)
+);
+effect_plugin!(
     /// Prescribed motion of obstacles: their boundary particles carry the body's velocity.
     ObstacleMotionPlugin
 );
@@ -102,6 +109,7 @@ pub fn plugin_for<const D: usize>(effect: Effect) -> Box<dyn EffectPlugin<D>> {
         Effect::ParticleShifting => Box::new(ParticleShiftingPlugin::<D>),
         Effect::PressureFloor => Box::new(PressureFloorPlugin::<D>),
         Effect::AdaptiveSmoothingLength => Box::new(AdaptiveSmoothingLengthPlugin::<D>),
+        Effect::Turbulence => Box::new(TurbulencePlugin::<D>),
     }
 }
 
@@ -125,6 +133,19 @@ impl<const D: usize> Plugin for KernelCorrectionPlugin<D> {
         app.add_systems(
             FixedUpdate,
             kernel_correction::<D>.in_set(DensitySystems::Correct),
+        );
+    }
+}
+
+impl<const D: usize> Plugin for TurbulencePlugin<D> {
+    fn build(&self, app: &mut App) {
+        // In the correction's set, after it (the gradient uses B_i): a split run refreshes its
+        // halo copies after this set, so every neighbour's ν_t is its owner's.
+        app.add_systems(
+            FixedUpdate,
+            eddy_viscosity::<D>
+                .in_set(DensitySystems::Correct)
+                .after(kernel_correction::<D>),
         );
     }
 }
@@ -196,42 +217,6 @@ impl<const D: usize> Plugin for ParticleShiftingPlugin<D> {
     }
 }
 
-/// The systems an effect's plugin adds (function names without path or generics), read from
-/// the schedules of an app that holds that plugin alone: for tests and diagnostics that inspect
-/// a schedule, never a list kept by hand.
-pub fn systems_of(effect: Effect) -> Vec<String> {
-    let with = scheduled_systems(Some(effect));
-    // What an app has without any effect (bevy's own bookkeeping) is not the effect's.
-    let without = scheduled_systems(None);
-    with.into_iter().filter(|n| !without.contains(n)).collect()
-}
-
-/// The system names in FixedUpdate and the acoustic sub-step of an app holding only `effect`.
-fn scheduled_systems(effect: Option<Effect>) -> Vec<String> {
-    let mut app = App::empty();
-    app.init_schedule(FixedUpdate).init_schedule(AcousticSchedule);
-    if let Some(e) = effect {
-        plugin_for::<2>(e).install(&mut app);
-    }
-    app.world_mut()
-        .resource_scope(|world, mut schedules: Mut<bevy::ecs::schedule::Schedules>| {
-            let mut names = vec![];
-            for (_, schedule) in schedules.iter_mut() {
-                schedule
-                    .initialize(world)
-                    .expect("an effect's systems form a valid schedule");
-                for (_, system) in schedule.systems().expect("initialised above") {
-                    let full = system.name().as_string();
-                    let path = full.split('<').next().unwrap_or(&full);
-                    names.push(path.rsplit("::").next().unwrap_or(path).to_owned());
-                }
-            }
-            names.sort();
-            names.dedup();
-            names
-        })
-}
-
 /// Resets the particle data that only an effect writes, for every effect not in `effects`:
 /// an effect's data must not outlive its plugin. Called when a checkpoint is restored into an
 /// app (the sandbox toggles effects by rebuilding from one).
@@ -292,6 +277,17 @@ fn kernel_correction<const D: usize>(
     let st = &mut *st;
     work.correction_pairs += update_correction(&mut st.particles, &st.neighbours);
     timers.add(Stage::Density, t0);
+}
+
+fn eddy_viscosity<const D: usize>(
+    mut st: ResMut<SphState<D>>,
+    mut timers: ResMut<StageTimers>,
+    mut work: ResMut<WorkCounters>,
+) {
+    let t0 = Instant::now();
+    let st = &mut *st;
+    work.viscous_pairs += update_eddy_viscosity(&mut st.particles, &st.neighbours, &st.scheme);
+    timers.add(Stage::Forces, t0);
 }
 
 fn density_reinitialisation<const D: usize>(

@@ -3,6 +3,7 @@
 //! front ends reach it through [`crate::session`].
 
 pub mod app;
+pub mod effect_systems;
 pub mod effects;
 pub mod entities;
 pub mod face;

@@ -85,9 +85,18 @@ pub(super) fn check(s: &SceneSpec) -> Check {
         // The adaptive solve is itself a density summation, and the viscous and shifting
         // stages are written for one h (their pair terms are not yet symmetrised over h_i, h_j).
         for (other, why) in [
-            (Effect::DensityReinitialisation, "the adaptive solve already sets the density by summation"),
-            (Effect::Viscosity, "the viscous term is not yet formulated for a varying h"),
-            (Effect::ParticleShifting, "shifting is not yet formulated for a varying h"),
+            (
+                Effect::DensityReinitialisation,
+                "the adaptive solve already sets the density by summation",
+            ),
+            (
+                Effect::Viscosity,
+                "the viscous term is not yet formulated for a varying h",
+            ),
+            (
+                Effect::ParticleShifting,
+                "shifting is not yet formulated for a varying h",
+            ),
         ] {
             if has(other) {
                 return Err(FieldError::new(
@@ -101,6 +110,22 @@ pub(super) fn check(s: &SceneSpec) -> Check {
         return Err(FieldError::new(
             "fluid.viscosity",
             "the Viscosity effect needs a positive viscosity",
+        ));
+    }
+    if has(Effect::Turbulence) && !has(Effect::Viscosity) {
+        // The eddy viscosity is added to μ in the viscous term, which only Viscosity schedules.
+        return Err(FieldError::new(
+            "effects",
+            "Turbulence adds an eddy viscosity to the viscous term: name Viscosity too",
+        ));
+    }
+    if !(s.fluid.smagorinsky > 0.0 && s.fluid.smagorinsky <= 1.0) {
+        return Err(FieldError::new(
+            "fluid.smagorinsky",
+            format!(
+                "must be in (0, 1] (the usual values are 0.1-0.2), got {}",
+                s.fluid.smagorinsky
+            ),
         ));
     }
     if has(Effect::Gravity) {
