@@ -116,6 +116,29 @@ fn sigkill_at_any_moment_leaves_a_readable_checkpoint() {
         }
     }
     assert!(kills > 0, "the runs finished before they could be killed");
+    // A kill before the first checkpoint (300 ms into round 5 can be, on a loaded machine:
+    // CI 2026-12-22) leaves nothing to resume, which is no failure of the atomic write. Then
+    // one more run is killed once it has written a checkpoint, so the resume below always
+    // continues a killed run's.
+    let file = dir.join(sluice::output::checkpoint::FILE);
+    if !file.exists() {
+        let mut args: Vec<String> = ARGS.iter().map(|s| s.to_string()).collect();
+        args.extend(["--checkpoint-every", "0.001", "--force", "--out"].map(String::from));
+        args.push(dir.to_str().unwrap().into());
+        let mut child = Command::new(env!("CARGO_BIN_EXE_sluice"))
+            .current_dir(env!("CARGO_MANIFEST_DIR"))
+            .args(&args)
+            .spawn()
+            .unwrap();
+        let start = std::time::Instant::now();
+        while !file.exists() && start.elapsed().as_secs() < 60 {
+            std::thread::sleep(std::time::Duration::from_millis(10));
+        }
+        if child.try_wait().unwrap().is_none() {
+            child.kill().unwrap();
+        }
+        child.wait().unwrap();
+    }
     // The last checkpoint resumes to the end.
     let out = sluice(&["run", "--resume", dir.to_str().unwrap(), "-q"]);
     assert!(
