@@ -6,6 +6,11 @@
 //!
 //! A metric known to fail is pinned with its cause (README reports it as FAIL): the test then
 //! asserts exactly that set fails, so a fix — or a new failure — shows as a changed set.
+//!
+//! The dam breaks also carry issue 13's bound on the walls' put-back net, at most one per 10⁵
+//! fluid particle-steps over the whole run (`net_metric`). Where a coarse run needs it more
+//! often, that is pinned too: the rate falls about as dx (docs/decisions.md, "At a finer
+//! spacing"), so the quick spacings sit above the full ones.
 
 use sluice::validation::cases::{Setup, run_case};
 
@@ -71,7 +76,12 @@ fn lobovsky_wall_pressures_and_levels() {
     // KNOWN FAIL: sensor 4 (z = 80 mm) reads 0.24 low and the H4 gauge's returning bore is early
     // (RMS 0.14, tolerance 0.12 at this resolution); DualSPHysics misses both further (−0.30,
     // 0.19 at full resolution, issue 13). Sensors 1–3 and sensor 1's noise pass.
-    check("lobovsky", &["sensor 4, z = 80 mm: mean", "H4,"]);
+    // The put-back net: 1.19 per 10⁵ at this H/dx = 30 (0.26 at the full H/dx = 75, a pass),
+    // at the far wall's run-up and the floor by it.
+    check(
+        "lobovsky",
+        &["sensor 4, z = 80 mm: mean", "H4,", "wall put-backs"],
+    );
 }
 
 #[test]
@@ -80,7 +90,11 @@ fn lobovsky_3d_wall_pressures_and_levels() {
     // reads 0.25 low, as the 2D tank does; the third dimension and the side walls do not lift it
     // (the same spacing in 2D and 3D agree to 0.03 at every sensor, docs/decisions.md). H4 passes
     // here at 0.113 (tolerance 0.12 at this resolution).
-    check("lobovsky_3d", &["sensor 4, z = 80 mm: mean"]);
+    // The put-back net: 1.27 per 10⁵ at this spacing (0.55 at the full 8 mm, a pass).
+    check(
+        "lobovsky_3d",
+        &["sensor 4, z = 80 mm: mean", "wall put-backs"],
+    );
 }
 
 #[test]
@@ -90,7 +104,10 @@ fn spheric_box_loads_and_levels() {
     // `Clamped` wall state, before the scene named `Extrapolated` (2026-12-20), they read 0.104
     // and −0.085: the coarse run's flow to the box is the more damped one, and a 0.02 move of
     // these metrics is their scatter at this resolution. P5 passes with the pressure floor.
-    check("spheric", &["H1,", "P1 mean"]);
+    // The put-back net: 4.4 per 10⁵ here, and 3.0 at the full H/dx = 18, where it is the one
+    // metric SPHERIC fails (loaded water 0.10 dx past the far wall and the floor by it,
+    // docs/decisions.md).
+    check("spheric", &["H1,", "P1 mean", "wall put-backs"]);
 }
 
 #[test]

@@ -22,7 +22,6 @@ pub fn viscous_acceleration<const D: usize>(
     scheme: &Scheme<D>,
 ) -> u64 {
     let mu = scheme.viscosity;
-    let rho0 = scheme.eos.rho0;
     if mu <= 0.0 {
         // Nothing to add (the plugin runs only with a positive μ; this keeps w finite).
         parts.acc_prior.iter_mut().for_each(|a| *a = Vect::ZERO);
@@ -43,21 +42,10 @@ pub fn viscous_acceleration<const D: usize>(
                 let v_i = parts.vel[i];
                 let kind_i = parts.kind[i];
                 // μ of i's own phase: the liquid's, or the air's in a two-phase run.
-                let own = |k: Kind| {
-                    if k == Kind::Air {
-                        scheme.viscosity_of(k)
-                    } else {
-                        mu
-                    }
-                };
-                let mu_i = own(kind_i) + parts.rho[i] * parts.eddy_viscosity[i];
+                let mu_i = scheme.viscosity_of(kind_i) + parts.rho[i] * parts.eddy_viscosity[i];
                 // The wall's tangential viscosity: the log law's (Turbulence) or the fluid's own.
                 let mu_wall = scheme.turbulence.map_or(mu_i, |model| {
-                    let nu = if kind_i == Kind::Air {
-                        own(kind_i) / scheme.eos_of(kind_i).rho0
-                    } else {
-                        mu / rho0
-                    };
+                    let nu = scheme.viscosity_of(kind_i) / scheme.eos_of(kind_i).rho0;
                     parts.rho[i] * log_law_viscosity(parts, list, i, &model, nu)
                 });
                 // Each pair's viscosity as a multiple of 2μ: exactly 1 without Turbulence, so
@@ -69,8 +57,9 @@ pub fn viscous_acceleration<const D: usize>(
                     let k = parts.volume(j) * pair.dw / (pair.r + eps);
                     match parts.kind[j] {
                         kind_j @ (Kind::Fluid | Kind::Air) => {
-                            let w_j =
-                                (own(kind_j) + parts.rho[j] * parts.eddy_viscosity[j]) / (2.0 * mu);
+                            let w_j = (scheme.viscosity_of(kind_j)
+                                + parts.rho[j] * parts.eddy_viscosity[j])
+                                / (2.0 * mu);
                             // Across a phase interface the pair's viscosity is the harmonic
                             // mean 2μ_iμ_j/(μ_i + μ_j), the stress of two layers in series (Hu &
                             // Adams 2006, J. Comput. Phys. 213, 844): the arithmetic mean would

@@ -322,13 +322,15 @@ pub fn guard<const D: usize>(
     });
     // Each phase's deviation from its own ρ0, against its own bound.
     let rho0_of = |i: usize| st.scheme.eos_of(p.kind[i]).rho0;
-    let bad = (0..p.len()).find(|&i| {
-        let rho0 = rho0_of(i);
-        let bound = if p.kind[i] == Kind::Air {
+    let bound_of = |i: usize| {
+        if p.kind[i] == Kind::Air {
             air_bound
         } else {
             liquid_bound
-        };
+        }
+    };
+    let bad = (0..p.len()).find(|&i| {
+        let (rho0, bound) = (rho0_of(i), bound_of(i));
         p.kind[i].is_fluid()
             && (!p.pos[i].is_finite()
                 || !p.vel[i].is_finite()
@@ -348,11 +350,7 @@ pub fn guard<const D: usize>(
             p.pos[i].0,
             p.rho[i],
             rho0_of(i),
-            if p.kind[i] == Kind::Air {
-                air_bound
-            } else {
-                liquid_bound
-            },
+            bound_of(i),
             p.pressure[i],
             p.vel[i].0
         ));

@@ -126,15 +126,20 @@ impl NetCount {
         }
     }
 
+    /// Put-backs per 10⁵ fluid particle-steps (NaN without a run).
+    pub fn per_1e5(&self) -> f64 {
+        if self.fluid_particle_steps == 0 {
+            return f64::NAN;
+        }
+        self.put_backs as f64 * 1e5 / self.fluid_particle_steps as f64
+    }
+
     /// Put-backs per 10⁵ fluid particle-steps, as the reports print it ("—" without a run).
     pub fn per_1e5_text(&self) -> String {
         if self.fluid_particle_steps == 0 {
             return "—".into();
         }
-        format!(
-            "{:.3}",
-            self.put_backs as f64 * 1e5 / self.fluid_particle_steps as f64
-        )
+        format!("{:.3}", self.per_1e5())
     }
 }
 

@@ -84,27 +84,24 @@ pub(super) fn check(s: &SceneSpec) -> Check {
     if has(Effect::AdaptiveSmoothingLength) {
         // The adaptive solve is itself a density summation, and the viscous and shifting
         // stages are written for one h (their pair terms are not yet symmetrised over h_i, h_j).
-        for (other, why) in [
-            (
-                Effect::DensityReinitialisation,
-                "the adaptive solve already sets the density by summation",
-            ),
-            (
-                Effect::Viscosity,
-                "the viscous term is not yet formulated for a varying h",
-            ),
-            (
-                Effect::ParticleShifting,
-                "shifting is not yet formulated for a varying h",
-            ),
-        ] {
-            if has(other) {
-                return Err(FieldError::new(
-                    "effects",
-                    format!("AdaptiveSmoothingLength cannot be combined with {other:?}: {why}"),
-                ));
-            }
-        }
+        refuse_with(
+            &has,
+            Effect::AdaptiveSmoothingLength,
+            &[
+                (
+                    Effect::DensityReinitialisation,
+                    "the adaptive solve already sets the density by summation",
+                ),
+                (
+                    Effect::Viscosity,
+                    "the viscous term is not yet formulated for a varying h",
+                ),
+                (
+                    Effect::ParticleShifting,
+                    "shifting is not yet formulated for a varying h",
+                ),
+            ],
+        )?;
     }
     if has(Effect::Viscosity) && s.fluid.viscosity <= 0.0 {
         return Err(FieldError::new(
@@ -256,22 +253,29 @@ fn air(s: &SceneSpec, gas: bool, has: &impl Fn(Effect) -> bool) -> Check {
             "Air needs the Riemann pair scheme: its water-air pairs are solved with each side's own impedance",
         ));
     }
-    for (other, why) in [
-        (
-            Effect::DensityReinitialisation,
-            "the density summation is written for one phase",
-        ),
-        (
-            Effect::AdaptiveSmoothingLength,
-            "the adaptive solve is a density summation, written for one phase",
-        ),
-    ] {
-        if has(other) {
-            return Err(FieldError::new(
-                "effects",
-                format!("Air cannot be combined with {other:?}: {why}"),
-            ));
-        }
+    refuse_with(
+        has,
+        Effect::Air,
+        &[
+            (
+                Effect::DensityReinitialisation,
+                "the density summation is written for one phase",
+            ),
+            (
+                Effect::AdaptiveSmoothingLength,
+                "the adaptive solve is a density summation, written for one phase",
+            ),
+        ],
+    )
+}
+
+/// Refuses `effect` beside any of `others` the scene names, saying why they do not combine.
+fn refuse_with(has: &impl Fn(Effect) -> bool, effect: Effect, others: &[(Effect, &str)]) -> Check {
+    match others.iter().find(|(other, _)| has(*other)) {
+        Some((other, why)) => Err(FieldError::new(
+            "effects",
+            format!("{effect:?} cannot be combined with {other:?}: {why}"),
+        )),
+        None => Ok(()),
     }
-    Ok(())
 }

@@ -138,8 +138,42 @@ pub fn run_case_or_failure(id: &str, setup: &Setup) -> Result<CaseResult, String
     })
 }
 
+/// The cases that run a shipped dam break: issue 13 holds each to at most one put-back per 10⁵
+/// fluid particle-steps, so their results carry that bound as a metric (`net_metric`).
+pub const DAM_BREAKS: [&str; 6] = [
+    "martin_moyce",
+    "buchner",
+    "lobovsky",
+    "lobovsky_3d",
+    "spheric",
+    "wall_noise",
+];
+
+/// The put-back net's count over the whole run as a metric held to issue 13's bound.
+pub fn net_metric(net: NetCount) -> Metric {
+    Metric {
+        name: "wall put-backs per 10⁵ fluid particle-steps, whole run".into(),
+        value: net.per_1e5(),
+        tolerance: 1.0,
+        unit: "",
+        reason: "the walls' pressure, not the safety net behind it, keeps the water out: the net \
+                 acts only on a particle more than 0.1 dx past a face (PUT_BACK_DEPTH, a fifth of \
+                 the way to a one-dx plate's middle), and issue 13 lets a shipped dam break need \
+                 it at most once per 10⁵ fluid particle-steps",
+    }
+}
+
 /// Runs the case `id`; `setup.root` is the project directory (scenes/, tests/data/, assets/).
 pub fn run_case(id: &str, setup: &Setup) -> Result<CaseResult, String> {
+    let mut result = run_case_alone(id, setup)?;
+    if DAM_BREAKS.contains(&id) {
+        result.metrics.push(net_metric(result.net));
+    }
+    Ok(result)
+}
+
+/// The case's own metrics, without the shared ones `run_case` adds.
+fn run_case_alone(id: &str, setup: &Setup) -> Result<CaseResult, String> {
     match id {
         "martin_moyce" => martin_moyce::martin_moyce(setup),
         "buchner" => buchner::buchner(setup),
