@@ -347,6 +347,12 @@ fn run_scene(
             1
         }
         _ => {
+            if summary.support_past_wall > 0.0 {
+                eprintln!(
+                    "warning: a fluid particle's kernel support reached {:.2} dx past the tank walls' last layer: the walls are thinner than the support there, so the wall's share of its density and pressure force is short (raise `wall_layers`, up to 10; summary.json `support_past_wall`)",
+                    summary.support_past_wall
+                );
+            }
             if !quiet {
                 let density = match summary.max_density_deviation {
                     Some(dev) => format!("max |ρ−ρ0|/ρ0 = {dev:.4}"),

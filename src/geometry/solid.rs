@@ -156,6 +156,20 @@ impl<const D: usize> SolidInfo<D> {
 }
 
 impl<const D: usize> SolidInfo<D> {
+    /// For a box tank: how far `p` is inside its nearest wall's face (negative beyond it). None
+    /// for an obstacle or a tank of another shape: an obstacle is filled solid to `wall_layers`
+    /// below its surface or is a plate thinner than that, where a support reaching through it is
+    /// the thin solid's known limit (the put-back's case), not a wall too thin for its fluid.
+    pub fn wall_clearance(&self, p: Vect<D>, offset: Vect<D>) -> Option<f32> {
+        match &self.geometry {
+            SolidGeometry::Tank {
+                interior: SolidShape::Box { min, max },
+                open_top,
+            } => Some(-tank_wall_beyond(*min, *max, *open_top, p - offset).1),
+            _ => None,
+        }
+    }
+
     /// For a point inside the solid's material: the outward unit normal of the nearest face and
     /// how deep the point is (None outside).
     pub fn push_out(&self, p: Vect<D>, offset: Vect<D>) -> Option<(Vect<D>, f32)> {
@@ -285,7 +299,8 @@ fn distance_gradient<const D: usize>(shape: &SolidShape<D>, q: Vect<D>) -> Vect<
 #[cfg(test)]
 mod tests {
     //! A box resting on the tank floor puts fluid back out of its sides, never through the face
-    //! it rests on (which would leave the particle in the crack between box and floor).
+    //! it rests on (which would leave the particle in the crack between box and floor); a tank
+    //! puts a point back through, and measures its clearance to, its walled faces only.
     use super::*;
 
     fn box_on_floor(sealed: bool) -> SolidInfo<3> {
@@ -334,6 +349,21 @@ mod tests {
         assert!(n[2] < -0.9, "unsealed normal {:?}", n.0);
     }
 
+    /// A 1 m × 0.5 m tank.
+    fn tank_2d(open_top: bool) -> SolidInfo<2> {
+        SolidInfo {
+            name: "tank".into(),
+            geometry: SolidGeometry::Tank {
+                interior: SolidShape::Box {
+                    min: Vect::ZERO,
+                    max: Vect([1.0, 0.5]),
+                },
+                open_top,
+            },
+            velocity: Vect::ZERO,
+        }
+    }
+
     #[test]
     fn a_point_in_the_crack_under_the_box_goes_out_of_its_side() {
         // Under the footprint, 0.5 mm below the floor (inside the tank's 0.1 dx band, where the
@@ -359,30 +389,42 @@ mod tests {
     }
     #[test]
     fn a_tank_puts_a_point_back_through_the_face_it_is_deepest_beyond() {
-        let tank = |open_top| SolidInfo::<2> {
-            name: "tank".into(),
-            geometry: SolidGeometry::Tank {
-                interior: SolidShape::Box {
-                    min: Vect::ZERO,
-                    max: Vect([1.0, 0.5]),
-                },
-                open_top,
-            },
-            velocity: Vect::ZERO,
-        };
         // 2 mm past the far wall, 1 mm below the floor: out through the wall, 2 mm deep.
-        let (n, depth) = tank(true)
+        let (n, depth) = tank_2d(true)
             .push_out(Vect([1.002, -0.001]), Vect::ZERO)
             .unwrap();
         assert_eq!(n.0, [-1.0, 0.0]);
         assert!((depth - 0.002).abs() < 1e-6, "depth {depth}");
         // Above the top: nothing when it is open, down through the lid when it is not.
         let above = Vect([0.5, 0.503]);
-        assert!(tank(true).push_out(above, Vect::ZERO).is_none());
-        let (n, depth) = tank(false).push_out(above, Vect::ZERO).unwrap();
+        assert!(tank_2d(true).push_out(above, Vect::ZERO).is_none());
+        let (n, depth) = tank_2d(false).push_out(above, Vect::ZERO).unwrap();
         assert_eq!(n.0, [0.0, -1.0]);
         assert!((depth - 0.003).abs() < 1e-6, "depth {depth}");
         // The offset moves the tank: 5 mm up, the same point is inside.
-        assert!(tank(false).push_out(above, Vect([0.0, 0.005])).is_none());
+        assert!(tank_2d(false).push_out(above, Vect([0.0, 0.005])).is_none());
+    }
+
+    #[test]
+    fn a_tanks_clearance_is_the_distance_to_its_nearest_walled_face() {
+        let near_top = Vect([0.3, 0.49]);
+        // 10 mm under the lid, 0.3 m from the nearest wall when the top is open.
+        let lidded = tank_2d(false).wall_clearance(near_top, Vect::ZERO).unwrap();
+        let open = tank_2d(true).wall_clearance(near_top, Vect::ZERO).unwrap();
+        assert!(
+            (lidded - 0.01).abs() < 1e-6 && (open - 0.3).abs() < 1e-6,
+            "{lidded} {open}"
+        );
+        // 2 mm past the far wall: negative.
+        let past = tank_2d(true)
+            .wall_clearance(Vect([1.002, 0.2]), Vect::ZERO)
+            .unwrap();
+        assert!((past + 0.002).abs() < 1e-6, "{past}");
+        // An obstacle has no wall depth to fill.
+        assert!(
+            box_on_floor(true)
+                .wall_clearance(Vect([0.7, 0.5, 0.1]), Vect::ZERO)
+                .is_none()
+        );
     }
 }

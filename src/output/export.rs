@@ -167,6 +167,9 @@ pub struct Summary {
     /// The deepest any fluid particle went past a solid face, in particle spacings, before the
     /// put-back acted (it acts beyond `PUT_BACK_DEPTH`, 0.1).
     pub deepest_face_crossing: f64,
+    /// The furthest a fluid particle's kernel support reached past the tank walls' last layer,
+    /// in particle spacings (`crate::sim::wall_fill`): 0 when the walls filled every support.
+    pub support_past_wall: f64,
     pub wall_time_s: f64,
     pub particle_steps_per_s: f64,
     pub wall_s_per_sim_s: f64,
@@ -212,6 +215,7 @@ pub fn summary<const D: usize>(world: &World, wall_time_s: f64) -> Summary {
     let gathered = split.map(|d| crate::parallel::gather::owned_in_id_order(st, d));
     let p = gathered.as_ref().unwrap_or(&st.particles);
     let summed = |x: u64| split.map_or(x, |d| d.comm.gather_u64(x).iter().sum());
+    let largest = |x: f32| split.map_or(x as f64, |d| d.comm.max_f64(x as f64));
     let split_report = split.map(|d| {
         let steps = clock.advection_steps.max(1) as f64;
         SplitReport {
@@ -268,9 +272,8 @@ pub fn summary<const D: usize>(world: &World, wall_time_s: f64) -> Summary {
         acoustic_steps: clock.acoustic_steps,
         fluid_particle_steps,
         wall_put_backs,
-        deepest_face_crossing: split.map_or(clock.deepest_face_crossing as f64, |d| {
-            d.comm.max_f64(clock.deepest_face_crossing as f64)
-        }),
+        deepest_face_crossing: largest(clock.deepest_face_crossing),
+        support_past_wall: largest(clock.support_past_wall),
         wall_time_s,
         particle_steps_per_s: particle_steps as f64 / wall_time_s.max(1e-12),
         wall_s_per_sim_s: wall_time_s / clock.time.max(1e-12),

@@ -13,6 +13,7 @@ pub mod sets;
 mod shifting_systems;
 pub mod stages;
 pub mod state;
+pub mod wall_fill;
 
 pub use app::run_headless;
 pub use sets::{AcousticSchedule, AcousticSystems, ActiveScene, SphSystems};

@@ -19,12 +19,11 @@
 
 use super::effects::EffectPlugins;
 use super::entities::{
-    particle_mirror_due, solids_into_core, spawn_entities, write_back_particles,
-    write_back_solids,
+    particle_mirror_due, solids_into_core, spawn_entities, write_back_particles, write_back_solids,
 };
 use super::probes::{ProbeClock, sample_probes};
-use super::stages::*;
 use super::sets::*;
+use super::stages::*;
 use super::state::*;
 use crate::parallel::Ranks;
 use crate::parallel::plugin::DecompositionPlugin;
@@ -99,7 +98,12 @@ impl<const D: usize> Plugin for SphCorePlugin<D> {
                     solids_into_core::<D>.in_set(SphSystems::Prepare),
                     bin_and_list::<D>.in_set(SphSystems::Bin),
                     run_acoustic_substeps::<D>.in_set(SphSystems::Integrate),
-                    (advance_clock::<D>, guard::<D>, sample_probes::<D>)
+                    (
+                        advance_clock::<D>,
+                        super::wall_fill::record_wall_fill::<D>,
+                        guard::<D>,
+                        sample_probes::<D>,
+                    )
                         .chain()
                         .in_set(SphSystems::Diagnostics),
                     write_back_solids::<D>.in_set(SphSystems::Writeback),
@@ -139,4 +143,3 @@ pub fn apply_scheme<const D: usize>(world: &mut World, scene: &SceneSpec) {
     st.scheme = scheme;
     world.resource_mut::<crate::sim::ActiveScene>().0 = scene.clone();
 }
-

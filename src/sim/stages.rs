@@ -16,6 +16,7 @@ use std::time::Instant;
 pub fn new_state<const D: usize>(scene: &SceneSpec) -> SphState<D> {
     let (particles, solids) = build_particles::<D>(scene);
     let scheme = scheme::<D>(scene, &solids);
+    let derived = derived_numbers(scene);
     let n = particles.len();
     let mut particles = particles;
     particles.set_smoothing_length(scheme.kernel.h);
@@ -27,7 +28,8 @@ pub fn new_state<const D: usize>(scene: &SceneSpec) -> SphState<D> {
         solid_offsets: vec![Vect::ZERO; solids.len()],
         solids,
         slot_of_id: (0..n as u32).collect(),
-        dx: derived_numbers(scene).dx,
+        dx: derived.dx,
+        wall_depth: derived.wall_layers as f32 * derived.dx,
         lattice_anchor: None,
         copies: Vec::new(),
         initial_energy: None,

@@ -21,6 +21,8 @@ pub struct SphState<const D: usize> {
     /// `slot_of_id[id]` is the particle's current index in the sorted arrays.
     pub slot_of_id: Vec<u32>,
     pub dx: f32,
+    /// How deep the tank's walls are: `wall_layers` spacings of dummy particles beyond each face.
+    pub wall_depth: f32,
     /// A cell lattice fixed for the whole run (`None`: cells around the particles at each
     /// sort). A run split across ranks anchors it, so that each particle's neighbours come in
     /// the same order on any rank (`core::grid::sort_by_cell_anchored`).
@@ -58,6 +60,11 @@ pub struct SimClock {
     /// before the put-back acts (a graze under `PUT_BACK_DEPTH` is left to the wall's pressure).
     #[serde(default)]
     pub deepest_face_crossing: f32,
+    /// The furthest any fluid particle's kernel support has reached past the tank walls' last
+    /// layer, in particle spacings ([`crate::sim::wall_fill`]); 0 while the walls fill every
+    /// support.
+    #[serde(default)]
+    pub support_past_wall: f32,
 }
 
 impl SimClock {
