@@ -43,7 +43,7 @@ enum Check {
 struct Outcome {
     failed: Vec<Check>,
     status: String,
-    /// Put-backs per fluid particle-step.
+    /// Put-backs per 10⁵ fluid particle-steps.
     put_back_rate: f64,
     lost: usize,
     max_density_deviation: f64,
@@ -111,7 +111,7 @@ fn run_case<const D: usize>(
     let p = &st.particles;
     let tank = scene.tank.as_ref().expect("hard cases have a tank");
     let clock = app.world().resource::<sluice::sim::SimClock>();
-    out.put_back_rate = clock.wall_put_backs as f64 / clock.fluid_particle_steps.max(1) as f64;
+    out.put_back_rate = sluice::validation::NetCount::of(clock).per_1e5();
     for i in 0..p.len() {
         if p.kind[i] != Kind::Fluid {
             continue;
@@ -123,7 +123,7 @@ fn run_case<const D: usize>(
         });
         out.lost += !inside as usize;
     }
-    if out.put_back_rate > 1e-5 {
+    if out.put_back_rate.is_nan() || out.put_back_rate > sluice::validation::MAX_PUT_BACKS_PER_1E5 {
         out.failed.push(Check::NoPenetration);
     }
     if out.lost > 0 {

@@ -32,24 +32,24 @@
 
 mod common;
 use sluice::sim::SimClock;
-
-const MAX_PUT_BACK_RATE: f64 = 1e-5;
+use sluice::validation::{MAX_PUT_BACKS_PER_1E5, NetCount};
 
 fn check(name: &str, overrides: &[&str]) {
     let scene = common::scene(name, overrides);
     let until = scene.end_time.min(0.5);
     let app = common::run(scene, Some(until), |_| {});
     let clock = app.world().resource::<SimClock>();
-    let rate = clock.wall_put_backs as f64 / clock.fluid_particle_steps.max(1) as f64;
+    let rate = NetCount::of(clock).per_1e5();
     println!(
-        "{name}: {} put-backs in {} fluid particle-steps (rate {rate:.2e}, bound \
-         {MAX_PUT_BACK_RATE:.0e}); deepest past a face {:.3} dx",
+        "{name}: {} put-backs in {} fluid particle-steps ({rate:.3} per 10⁵, bound \
+         {MAX_PUT_BACKS_PER_1E5}); deepest past a face {:.3} dx",
         clock.wall_put_backs, clock.fluid_particle_steps, clock.deepest_face_crossing
     );
     assert!(clock.fluid_particle_steps > 0);
     assert!(
-        rate <= MAX_PUT_BACK_RATE,
-        "{name}: the wall physics let fluid past a face {} times in {} fluid particle-steps ({rate:.2e})",
+        rate <= MAX_PUT_BACKS_PER_1E5,
+        "{name}: the wall physics let fluid past a face {} times in {} fluid particle-steps \
+         ({rate:.3} per 10⁵)",
         clock.wall_put_backs,
         clock.fluid_particle_steps
     );

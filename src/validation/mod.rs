@@ -108,6 +108,10 @@ impl CaseResult {
     }
 }
 
+/// Issue 13's bound on the put-back net: a shipped dam break may need it at most once per 10⁵
+/// fluid particle-steps (the reports' metric and the penetration tests hold it).
+pub const MAX_PUT_BACKS_PER_1E5: f64 = 1.0;
+
 /// The put-back net's count over a case's runs (`SimClock::wall_put_backs` and
 /// `fluid_particle_steps`), for the reports' "put-backs per 10⁵" column: issue 13 holds the
 /// shipped dam breaks to at most one per 10⁵ fluid particle-steps (tests/no_penetration.rs

@@ -154,7 +154,7 @@ pub fn net_metric(net: NetCount) -> Metric {
     Metric {
         name: "wall put-backs per 10⁵ fluid particle-steps, whole run".into(),
         value: net.per_1e5(),
-        tolerance: 1.0,
+        tolerance: super::MAX_PUT_BACKS_PER_1E5,
         unit: "",
         reason: "the walls' pressure, not the safety net behind it, keeps the water out: the net \
                  acts only on a particle more than 0.1 dx past a face (PUT_BACK_DEPTH, a fifth of \
