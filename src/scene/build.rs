@@ -251,7 +251,7 @@ pub fn build_particles<const D: usize>(s: &SceneSpec) -> (Particles<D>, Vec<Soli
         }
     }
 
-    let thickness = dr.wall_layers as f32 * dx;
+    let thickness = dr.wall_thickness();
     if let Some(t) = &s.tank {
         let owner = solids.len() as u16;
         let (lo, hi): (Vect<D>, Vect<D>) = (vect(&t.min), vect(&t.max));

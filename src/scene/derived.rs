@@ -17,6 +17,13 @@ pub struct Derived {
     pub gravity_magnitude: f32,
 }
 
+impl Derived {
+    /// How deep the walls are: `wall_layers` spacings of dummy particles beyond each face.
+    pub fn wall_thickness(&self) -> f32 {
+        self.wall_layers as f32 * self.dx
+    }
+}
+
 /// Layers of wall particles: as the scene says, else enough to fill one kernel support 2h
 /// (the validation's particle budget counts the same layers).
 pub fn wall_layers(s: &SceneSpec) -> usize {

@@ -29,7 +29,7 @@ pub fn new_state<const D: usize>(scene: &SceneSpec) -> SphState<D> {
         solids,
         slot_of_id: (0..n as u32).collect(),
         dx: derived.dx,
-        wall_depth: derived.wall_layers as f32 * derived.dx,
+        wall_depth: derived.wall_thickness(),
         lattice_anchor: None,
         copies: Vec::new(),
         initial_energy: None,

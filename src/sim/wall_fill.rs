@@ -20,6 +20,12 @@ use rayon::prelude::*;
 /// fill.
 pub fn support_past_walls<const D: usize>(st: &SphState<D>) -> f32 {
     let p = &st.particles;
+    // With one fixed h every support is the kernel's, and a particle at a face is the deepest
+    // reach: the walls are built to hold that, so skip the walk unless the scene made them
+    // thinner (`wall_layers`) or lets h grow.
+    if !st.scheme.adaptive() && st.scheme.kernel.support() <= st.wall_depth {
+        return 0.0;
+    }
     let support_per_h = st.scheme.kernel.support() / st.scheme.kernel.h;
     let reach_past = (0..p.len())
         .into_par_iter()
