@@ -115,3 +115,72 @@ fn still_water_with_the_raw_gradient_is_off_by_the_lattice_moment() {
         100.0 * e
     );
 }
+
+/// Still water around bodies the fluid block fills around (`scenes/submerged_bodies_2d.ron`: a
+/// cylinder under the surface and a wedge on the floor, one block for the whole tank), with
+/// the bodies on the block's lattice as shipped and moved off it (centres and vertices by
+/// 0.3–0.5 dx, the cylinder's radius by −0.3 dx). No fluid particle starts inside a body; after
+/// 1 s each pressure probe (depths 0.08–0.25 m, at least 2h from any face) is within 1 % of
+/// ρ0·g·d and the largest speed below 1 % of √(gH) — the bounds of the open tank above, since
+/// bodies at rest change neither the hydrostatic field nor the speed scale. Measured
+/// (2026-12-24): on the lattice within 0.17 % at every probe (the open tank's 0.1 %), off it
+/// −0.82 % above the cylinder after a start-up ring of ±4 %. Broken once: with fluid kept half
+/// a spacing off the faces (the first rule tried) the start rang at ±35 % and the probe above
+/// the wedge read +1.03 % at 1 s, a FAIL.
+#[test]
+fn still_water_around_submerged_bodies_stays_hydrostatic_and_at_rest() {
+    still_water_around_bodies(&[]);
+    still_water_around_bodies(&[
+        r#"obstacles.0.shape={"Sphere":{"center":[0.3033,0.2047],"radius":0.0571}}"#,
+        r#"obstacles.1.shape={"Polygon":{"vertices":[[0.6037,0.0],[0.8051,0.0],[0.7013,0.1237]]}}"#,
+    ]);
+}
+
+fn still_water_around_bodies(overrides: &[&str]) {
+    use sluice::core::particles::Kind;
+    let scene = common::scene("submerged_bodies_2d.ron", overrides);
+    let (rho0, g, depth_h): (f64, f64, f64) = (1000.0, 9.81, 0.4);
+    let case = if overrides.is_empty() { "on the lattice" } else { "off the lattice" };
+    let mut app = headless_start(scene.clone());
+    {
+        let parts = &app.world().resource::<SphState<2>>().particles;
+        let shapes: Vec<sluice::geometry::SolidShape<2>> = scene
+            .obstacles
+            .iter()
+            .map(|o| sluice::scene::build::solid_shape::<2>(&o.shape))
+            .collect();
+        let inside = (0..parts.len())
+            .filter(|&i| parts.kind[i] == Kind::Fluid)
+            .filter(|&i| shapes.iter().any(|s| s.signed_distance(parts.pos[i]) < 0.0))
+            .count();
+        assert_eq!(inside, 0, "{case}: {inside} fluid particles start inside a body");
+    }
+    let status = sluice::sim::run_headless(&mut app, Some(1.0), |_| {});
+    assert_eq!(status, sluice::sim::SimStatus::Finished, "{status:?}");
+    let world = app.world_mut();
+    let vmax = max_speed(&world.resource::<SphState<2>>().particles) as f64;
+    let limit = 0.01 * (g * depth_h).sqrt();
+    println!("around bodies, {case}: max speed after 1 s {vmax:.5} m/s (limit {limit:.5})");
+    let mut q = world.query::<(&Probe, &ProbeSeries)>();
+    let mut checked = 0;
+    for (probe, series) in q.iter(world) {
+        let sluice::scene::ProbeSpec::Pressure { name, at, .. } = &probe.spec else {
+            continue;
+        };
+        let p = series.rows.last().unwrap()[0];
+        let exact = rho0 * g * (depth_h - at[1]);
+        let e = (p - exact) / exact;
+        println!("around bodies, {case}: {name} {p:.1} Pa vs rho0 g d = {exact:.1} Pa ({:+.2} %)", 100.0 * e);
+        assert!(e.abs() < 0.01, "{case}: {name}: {:+.2} % (bound 1 %)", 100.0 * e);
+        checked += 1;
+    }
+    assert_eq!(checked, 4);
+    assert!(vmax < limit, "{case}: max speed {vmax} exceeds 1% of sqrt(gH) = {limit}");
+}
+
+/// The app of a scene, built and ready, before its first step.
+fn headless_start(scene: sluice::scene::SceneSpec) -> bevy::prelude::App {
+    let mut app = sluice::session::headless_app(scene, None);
+    sluice::sim::app::ready(&mut app);
+    app
+}

@@ -240,7 +240,13 @@ fn obstacles_add_delete_and_save_round_trip() {
     assert_eq!(h.scene().obstacles.len(), n0 + 1, "{:?}", h.notice);
     assert_eq!(h.time(), 0.0, "adding restarts the scene");
     assert!(h.app().world().resource::<SphState<2>>().particles.len() > p0);
-    // Overlapping the water column is refused, naming the field.
+    // A box in the water column: the column fills around it (its fluid particles inside the box
+    // or within half a spacing of it are left out), so the scene restarts with less fluid.
+    let fluid = |h: &SimHost| {
+        let p = &h.app().world().resource::<SphState<2>>().particles;
+        (0..p.len()).filter(|&k| p.kind[k].is_fluid()).count()
+    };
+    let f0 = fluid(&h);
     h.apply(SandboxCommand::AddObstacle(ObstacleSpec {
         name: "in the water".into(),
         shape: ShapeSpec::Box {
@@ -249,19 +255,24 @@ fn obstacles_add_delete_and_save_round_trip() {
         },
         motion: MotionSpec::Fixed,
     }));
-    assert_eq!(h.scene().obstacles.len(), n0 + 1);
-    assert!(
-        h.notice
-            .as_deref()
-            .unwrap_or("")
-            .contains("overlaps obstacle"),
-        "{:?}",
-        h.notice
-    );
+    assert_eq!(h.scene().obstacles.len(), n0 + 2, "{:?}", h.notice);
+    assert!(fluid(&h) < f0, "the box displaced no fluid: {} vs {f0}", fluid(&h));
+    // One wholly outside the tank is refused, naming the field.
+    h.apply(SandboxCommand::AddObstacle(ObstacleSpec {
+        name: "outside".into(),
+        shape: ShapeSpec::Box {
+            min: vec![5.0, 5.0],
+            max: vec![5.1, 5.1],
+        },
+        motion: MotionSpec::Fixed,
+    }));
+    assert_eq!(h.scene().obstacles.len(), n0 + 2);
+    assert!(h.notice.as_deref().unwrap_or("").contains("refused"), "{:?}", h.notice);
     let path = dir.join("edited.ron");
     h.apply(SandboxCommand::Save(path.clone()));
     let loaded = load_scene(&path, &[]).expect("the saved scene loads");
     assert_eq!(loaded, h.edited_scene(), "save → load round trip");
+    h.apply(SandboxCommand::DeleteObstacle(n0 + 1));
     h.apply(SandboxCommand::DeleteObstacle(n0));
     assert_eq!(h.scene().obstacles.len(), n0);
     let _ = std::fs::remove_dir_all(&dir);

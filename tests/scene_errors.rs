@@ -70,9 +70,9 @@ fn bad_values_name_the_field_and_the_reason() {
             "outside the tank",
         ),
         (
-            &["fluid_blocks.0.max=[0.65, 0.4]"],
+            &["fluid_blocks.0.min=[0.66, 0.01]", "fluid_blocks.0.max=[0.7, 0.05]"],
             "fluid_blocks[0]",
-            "overlaps obstacle 0",
+            "lies inside obstacle",
         ),
         (
             &["fluid_blocks.0.max=[0.005, 0.4]"],

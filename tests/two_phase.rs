@@ -2,9 +2,10 @@
 //! and leaves still water still.
 //! - The air takes exactly the lattice cells no fluid block or obstacle takes: in
 //!   `scenes/hydrostatic_2d.ron` (1.0 × 0.8 m tank, 0.5 m of water, dx = 0.01 m) the 100 × 30
-//!   cells above the water; in `scenes/dam_break_obstacle_2d.ron` none inside the obstacle or
-//!   closer than dx/2 to its face, and none closer than 3/4 dx to a water particle (the lattice
-//!   puts them a whole dx away where a block starts on it).
+//!   cells above the water; in `scenes/dam_break_obstacle_2d.ron` none inside the obstacle (the
+//!   rule a fluid block's lattice follows too, `geometry::clear_of_solids`; until 2026-12-24 the
+//!   air kept half a spacing off the face), and none closer than 3/4 dx to a water particle (the
+//!   lattice puts them a whole dx away where a block starts on it).
 //! - Water under air after 1 s: the mid-depth pressure within 1 % of ρ0·g·d (the still-water bound
 //!   of tests/hydrostatic.rs; the air's weight on the surface adds 0.01 %), the largest speed of
 //!   either phase below 1 % of √(gH) (the speed scale of any sloshing the start could cause),
@@ -59,7 +60,7 @@ fn air_fills_the_cells_no_block_or_obstacle_takes() {
     for &i in &air {
         for s in &solids {
             if let sluice::scene::build::SolidGeometry::Obstacle { shape, .. } = &s.geometry {
-                assert!(shape.signed_distance(parts.pos[i]) >= 0.49 * dx);
+                assert!(shape.signed_distance(parts.pos[i]) >= 0.0);
             }
         }
         let nearest = water

@@ -119,6 +119,9 @@ pub fn run(args: &RunArgs) -> i32 {
     if let Some(f) = args.format {
         scene.output.format = f;
     }
+    for w in crate::scene::advice::warnings(&scene) {
+        eprintln!("warning: {}: {w}", scene_path.display());
+    }
     if !args.headless {
         #[cfg(feature = "gui")]
         return run_window(scene, scene_path, args);

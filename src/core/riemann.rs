@@ -43,14 +43,15 @@ impl Default for Dissipation {
 pub enum WallPressure {
     /// p_w = p_i⁺ + ρ_i·max(0, (g − a_w)·(r_w − r_i)) (Zhang et al. 2017, SPHinXsys), with
     /// p_i⁺ = max(p_i, 0); the fluid side keeps p_i (see `core::rates`). Beside a vertical wall
-    /// the wall particles above i get p_i, which pushes still water down along it, so the
-    /// still-water scenes and SPHERIC name `Extrapolated`. It stays the default because the 2D
-    /// dam breaks against a wall measure worse with `Extrapolated` (Buchner's arrival 0.194 →
-    /// 0.218 against its 0.2; docs/decisions.md has the runs).
-    #[default]
+    /// the wall particles above i get p_i, which pushes still water down along it (a 3D tank at
+    /// rest +2.6 % at mid-depth after 1 s). The 2D dam breaks against a wall measure better with
+    /// it (Buchner's arrival 0.194 against 0.218 with `Extrapolated`, tolerance 0.2), so the
+    /// validation's 2D dam breaks name it (docs/decisions.md has the runs).
     Clamped,
     /// p_w = max(0, p_i + ρ_i·(g − a_w)·(r_w − r_i)): the hydrostatic extrapolation in every
-    /// direction, floored at zero; exact for water at rest beside vertical walls.
+    /// direction, floored at zero; exact for water at rest beside vertical walls. The default
+    /// since 2026-12-24: a scene that names no wall state keeps still water within 1 %.
+    #[default]
     Extrapolated,
 }
 

@@ -114,6 +114,10 @@ impl SimHost {
             .into_iter()
             .map(|(name, label, curve)| (name, label, Arc::new(curve)))
             .collect();
+        let warnings = crate::scene::advice::warnings(&self.scene);
+        if !warnings.is_empty() {
+            self.notice = Some(format!("warning: {}", warnings.join("; ")));
+        }
     }
 
     pub fn app(&self) -> &App {

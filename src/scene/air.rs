@@ -36,7 +36,8 @@ fn air_eos(s: &SceneSpec, dr: &Derived) -> Eos {
 /// lattice of spacing dx from the tank's `min` corner (the fluid blocks' own lattice wherever a
 /// block starts on it, as the dam breaks' columns in a tank corner do), at rest in hydrostatic
 /// balance below the tank's top. A lattice point within dx/4 of a block is the block's; one
-/// closer than dx/2 to an obstacle's face is the obstacle's, as its fluid would be.
+/// whose centre is inside an obstacle is the obstacle's, as a fluid block's is
+/// ([`crate::geometry::clear_of_solids`]).
 pub(super) fn fill_with_air<const D: usize>(
     parts: &mut Particles<D>,
     s: &SceneSpec,
@@ -59,12 +60,14 @@ pub(super) fn fill_with_air<const D: usize>(
             (0..D).all(|k| x[k] > b.min[k] as f32 - margin && x[k] < b.max[k] as f32 + margin)
         })
     };
-    let in_obstacle = |x: Vect<D>| {
-        solids.iter().any(|so| match &so.geometry {
-            SolidGeometry::Obstacle { shape, .. } => shape.signed_distance(x) < 0.49 * dx,
-            SolidGeometry::Tank { .. } => false,
+    let shapes: Vec<_> = solids
+        .iter()
+        .filter_map(|so| match &so.geometry {
+            SolidGeometry::Obstacle { shape, .. } => Some(shape.clone()),
+            SolidGeometry::Tank { .. } => None,
         })
-    };
+        .collect();
+    let in_obstacle = |x: Vect<D>| !crate::geometry::clear_of_solids(&shapes, x);
     let cell = dx.powi(D as i32);
     for idx in lattice_indices(counts) {
         let mut x = lo;

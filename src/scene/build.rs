@@ -9,7 +9,7 @@ use crate::core::particles::{Kind, Particles};
 use crate::core::periodic::PeriodicBox;
 use crate::core::scheme::{Cfl, Scheme, SolidMotion, TurbulenceModel};
 use crate::core::vector::Vect;
-use crate::geometry::{SealedFaces, SolidShape, shape::lattice_step};
+use crate::geometry::{SealedFaces, SolidShape, clear_of_solids, shape::lattice_step};
 
 pub use super::derived::{Derived, derived_numbers, wall_layers};
 pub use crate::geometry::solid::{SolidGeometry, SolidInfo};
@@ -181,6 +181,8 @@ pub fn build_particles<const D: usize>(s: &SceneSpec) -> (Particles<D>, Vec<Soli
     };
     let mut parts = Particles::<D>::default();
     let mut solids = Vec::new();
+    let obstacle_shapes: Vec<SolidShape<D>> =
+        s.obstacles.iter().map(|o| solid_shape(&o.shape)).collect();
 
     for b in &s.fluid_blocks {
         let (lo, hi): (Vect<D>, Vect<D>) = (vect(&b.min), vect(&b.max));
@@ -213,6 +215,12 @@ pub fn build_particles<const D: usize>(s: &SceneSpec) -> (Particles<D>, Vec<Soli
             let mut x = lo;
             for k in 0..D {
                 x[k] += (idx[k] as f32 + 0.5) * step[k];
+            }
+            // A block fills around the obstacles in it, as GenCase's voids and SPHinXsys's shape
+            // subtraction do: the lattice points inside a solid are left out, and the rest keep
+            // the block's hydrostatic start.
+            if !clear_of_solids(&obstacle_shapes, x) {
+                continue;
             }
             if jitter > 0.0 {
                 for k in 0..D {

@@ -130,28 +130,36 @@ pub(super) fn check(s: &SceneSpec) -> Check {
                 )
             })?;
         }
-        for (o, obs) in s.obstacles.iter().enumerate() {
-            let (lo, hi) = shape_bounds(&obs.shape, d);
-            // Overlap of the block with the obstacle's bounds, shrunk by half a spacing so that fluid
-            // touching a face (particles dx/2 from it) is allowed.
-            let overlap =
-                (0..d).all(|a| b.min[a] < hi[a] - 0.5 * dx && b.max[a] > lo[a] + 0.5 * dx);
-            if overlap && block_hits_shape(b, &obs.shape, dx, d) {
-                return Err(FieldError::new(
-                    &f,
-                    format!(
-                        "overlaps obstacle {o} ('{}'); split the block around it",
-                        obs.name
-                    ),
-                ));
-            }
+        // A block fills around the obstacles in it (its lattice points inside a solid are left
+        // out when it is built); one with no point outside them holds nothing.
+        let inside: Vec<&ObstacleSpec> = s
+            .obstacles
+            .iter()
+            .filter(|obs| {
+                let (lo, hi) = shape_bounds(&obs.shape, d);
+                (0..d).all(|a| b.min[a] < hi[a] && b.max[a] > lo[a])
+            })
+            .collect();
+        if !inside.is_empty() && !block_has_clear_point(b, &inside, dx, d) {
+            return Err(FieldError::new(
+                &f,
+                format!(
+                    "lies inside obstacle '{}': none of its lattice points is outside the solid",
+                    inside
+                        .iter()
+                        .map(|o| o.name.as_str())
+                        .collect::<Vec<_>>()
+                        .join("', '")
+                ),
+            ));
         }
     }
     Ok(())
 }
 
-/// Whether any fluid lattice point of block `b` lies inside `shape` by more than a quarter spacing.
-fn block_hits_shape(b: &FluidBlock, shape: &ShapeSpec, dx: f64, d: usize) -> bool {
+/// Whether any fluid lattice point of block `b` is outside every obstacle (the builder's rule,
+/// [`crate::geometry::clear_of_solids`]).
+fn block_has_clear_point(b: &FluidBlock, obstacles: &[&ObstacleSpec], dx: f64, d: usize) -> bool {
     // Up to three axes; the unused ones have a single point.
     let n: [usize; 3] =
         std::array::from_fn(|a| if a < d { ((b.max[a] - b.min[a]) / dx).round() as usize } else { 1 });
@@ -159,7 +167,8 @@ fn block_hits_shape(b: &FluidBlock, shape: &ShapeSpec, dx: f64, d: usize) -> boo
         let p: Vec<f64> = (0..d)
             .map(|a| b.min[a] + (idx[a] as f64 + 0.5) * dx)
             .collect();
-        shape_signed_distance(shape, &p) < 0.25 * dx
+        obstacles
+            .iter()
+            .all(|o| shape_signed_distance(&o.shape, &p) >= 0.0)
     })
 }
-
