@@ -352,9 +352,9 @@ fn adaptive_smoothing_length<const D: usize>(
                 .max_by(|&a, &b| p.h[a].total_cmp(&p.h[b]))
                 .unwrap_or(0);
             *status = SimStatus::Failed(format!(
-                "adaptive smoothing length after advection step {} (t = {:.6} s): particle id {} at {:?} finds no neighbours; its h grew to {} (×{:.0} the scene's) without a solution",
+                "adaptive smoothing length after advection step {} ({}): particle id {} at {:?} finds no neighbours; its h grew to {} (×{:.0} the scene's) without a solution",
                 clock.advection_steps,
-                clock.time,
+                clock.time_text(),
                 p.id[i],
                 p.pos[i].0,
                 p.h[i],

@@ -344,10 +344,10 @@ pub fn guard<const D: usize>(
     });
     if let Some(i) = bad {
         *status = SimStatus::Failed(format!(
-            "guard tripped after advection step {} (t = {:.6} s, stage integrate): particle id {} at {:?} has \
+            "guard tripped after advection step {} ({}, stage integrate): particle id {} at {:?} has \
              density {} (ρ0 = {}, runaway bound {:.3} relative), pressure {}, velocity {:?}",
             clock.advection_steps,
-            clock.time,
+            clock.time_text(),
             p.id[i],
             p.pos[i].0,
             p.rho[i],

@@ -68,6 +68,18 @@ pub struct SimClock {
 }
 
 impl SimClock {
+    /// The simulated time as a message prints it: six decimals, or three significant digits
+    /// in scientific notation below a millisecond (a shock tube whose steps shrink to 10⁻¹³ s
+    /// blew up "at t = 0.000000 s"), with the last sub-step's Δt beside it.
+    pub fn time_text(&self) -> String {
+        let t = if self.time == 0.0 || self.time >= 1e-3 {
+            format!("{:.6}", self.time)
+        } else {
+            format!("{:.3e}", self.time)
+        };
+        format!("t = {t} s, last Δt = {:.3e} s", self.dt_acoustic)
+    }
+
     pub fn finished(&self) -> bool {
         self.time >= self.end_time * (1.0 - 1e-9)
     }
@@ -220,4 +232,27 @@ pub fn hash_particles<const D: usize>(p: &Particles<D>) -> u64 {
         }
     }
     h.finish()
+}
+
+#[cfg(test)]
+mod tests {
+    //! Contract: a message's time shows its digits whatever the time's size.
+    use super::SimClock;
+
+    /// Broken once: `{:.6}` printed a shock tube's blow-up after 5,238 steps of 10⁻¹³ s as
+    /// "t = 0.000000 s".
+    #[test]
+    fn tiny_times_keep_their_digits() {
+        let at = |time: f64, dt: f64| {
+            SimClock {
+                time,
+                dt_acoustic: dt,
+                ..Default::default()
+            }
+            .time_text()
+        };
+        assert_eq!(at(0.447423, 1e-5), "t = 0.447423 s, last Δt = 1.000e-5 s");
+        assert_eq!(at(5.238e-10, 1e-13), "t = 5.238e-10 s, last Δt = 1.000e-13 s");
+        assert_eq!(at(0.0, 0.0), "t = 0.000000 s, last Δt = 0.000e0 s");
+    }
 }
