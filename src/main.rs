@@ -12,6 +12,16 @@ fn main() {
         Some(Command::Bench(args)) => match &args.ranks {
             // Strong scaling across ranks (it reuses the bench's cases).
             Some(ranks) => sluice::cli::scaling::bench_scaling(&args, ranks),
+            None if args.baseline.is_some() => sluice::cli::bench_baseline::bench_baseline(
+                args.baseline.as_deref().expect("checked"),
+                args.case.as_deref(),
+                args.steps,
+                args.rounds.max(1),
+                args.threads,
+            ),
+            None if args.effects => {
+                sluice::cli::bench_effects::bench_effects(args.steps, args.rounds.max(1), args.threads)
+            }
             None => bench::bench(&args),
         },
         Some(Command::Validate(args)) => validate::validate(&args),

@@ -33,6 +33,19 @@ pub struct BenchArgs {
     /// (in-process ranks sharing the threads), e.g. --ranks 1,2.
     #[arg(long, value_delimiter = ',', value_name = "N,N,…")]
     pub ranks: Option<Vec<usize>>,
+    /// What each effect costs instead: the seed's 2D dam break with each effect added alone to
+    /// `Gravity` (and Sod's tube for the gas-only ones), --steps advection steps each, in
+    /// --rounds alternating rounds; prints a markdown table of the time per step each adds.
+    #[arg(long, conflicts_with = "ranks")]
+    pub effects: bool,
+    /// Rounds of `--effects` or `--baseline` (the median is reported).
+    #[arg(long, default_value_t = 3)]
+    pub rounds: usize,
+    /// Compare with another `sluice` binary: each chosen case (`--case`) runs with this binary
+    /// and with that one, alternating, each run a fresh process, `--rounds` times; prints both
+    /// throughputs and their ratio (the figure that holds on a noisy machine).
+    #[arg(long, value_name = "PATH", conflicts_with_all = ["ranks", "effects"])]
+    pub baseline: Option<PathBuf>,
 }
 
 /// One benchmark result.

@@ -2,6 +2,8 @@
 
 pub mod accuracy;
 pub mod bench;
+pub mod bench_baseline;
+pub mod bench_effects;
 pub mod scaling;
 pub mod render;
 pub mod run;

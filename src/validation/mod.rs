@@ -3,6 +3,7 @@
 
 pub mod accuracy;
 pub mod cases;
+pub mod droplets;
 pub mod plot;
 pub mod report;
 pub mod seed;

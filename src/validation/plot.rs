@@ -26,6 +26,24 @@ const COLOURS: [RGBColor; 4] = [
     RGBColor(148, 103, 189),
 ];
 
+/// The colour of series `k` of a study's or the accuracy page's plot: Tableau's ten, which stay
+/// apart on white (plotters' `Palette99` has a yellow a reader cannot see there).
+pub fn series_colour(k: usize) -> RGBAColor {
+    const TEN: [RGBColor; 10] = [
+        RGBColor(31, 119, 180),
+        RGBColor(255, 127, 14),
+        RGBColor(44, 160, 44),
+        RGBColor(214, 39, 40),
+        RGBColor(148, 103, 189),
+        RGBColor(140, 86, 75),
+        RGBColor(227, 119, 194),
+        RGBColor(127, 127, 127),
+        RGBColor(188, 189, 34),
+        RGBColor(23, 190, 207),
+    ];
+    TEN[k % TEN.len()].to_rgba()
+}
+
 /// Writes `case`'s curves to a PNG at `path`: one chart, or a grid of charts (two columns) when
 /// the curves name panels.
 pub fn write_png(case: &CaseResult, path: &Path) -> Result<(), String> {

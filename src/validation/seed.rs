@@ -217,6 +217,7 @@ pub fn write_seed_report(root: &Path, out: &Path, work: &Path, quick: bool) -> R
     std::fs::create_dir_all(&fig_dir).map_err(|e| format!("{}: {e}", fig_dir.display()))?;
     let mut rows: Vec<ClaimRow> = vec![];
     let mut snapshots: Vec<(String, Vec<(String, f64, String, String)>)> = vec![];
+    let mut drops: Vec<DropletRow> = vec![];
     for (file, spacings, until, snap_dx, times) in plan(quick).cases {
         let mut shots = vec![];
         for &dx in &spacings {
@@ -249,6 +250,11 @@ pub fn write_seed_report(root: &Path, out: &Path, work: &Path, quick: bool) -> R
                 );
                 rows.push(row);
                 if snap {
+                    for &t in &times {
+                        if let Some(d) = droplets_at(&dir, t, dx)? {
+                            drops.push(DropletRow { file: file.to_string(), scheme: v.key, asked: t, droplets: d });
+                        }
+                    }
                     for field in [crate::cli::render::Field::Pressure, crate::cli::render::Field::Speed] {
                         let args = crate::cli::render::RenderArgs {
                             run_dir: dir.clone(),
@@ -267,7 +273,16 @@ pub fn write_seed_report(root: &Path, out: &Path, work: &Path, quick: bool) -> R
                             let name = format!("{}_{}_{}", file.trim_end_matches(".ron"), v.key, img.file);
                             std::fs::copy(dir.join("render").join(&img.file), fig_dir.join(&name))
                                 .map_err(|e| format!("copy {name}: {e}"))?;
-                            shots.push((v.key.to_string(), img.time, format!("{field:?}").to_lowercase(), format!("{}|{name}", img.view)));
+                            // Rows are keyed by the time asked for: each run's frame nearest it
+                            // may be a step apart (0.200 against 0.201 s).
+                            // A run stopped early shows its last frame instead, at its own time.
+                            let asked = times
+                                .iter()
+                                .copied()
+                                .filter(|a| (a - img.time).abs() <= 0.06)
+                                .min_by(|a, b| (a - img.time).abs().total_cmp(&(b - img.time).abs()))
+                                .unwrap_or(img.time);
+                            shots.push((v.key.to_string(), asked, format!("{field:?}").to_lowercase(), format!("{}|{name}", img.view)));
                         }
                     }
                 }
@@ -284,15 +299,56 @@ pub fn write_seed_report(root: &Path, out: &Path, work: &Path, quick: bool) -> R
         ));
     }
     std::fs::write(fig_dir.join("claim.csv"), csv).map_err(|e| e.to_string())?;
-    let md = report_markdown(root, &rows, &snapshots, quick, started.elapsed().as_secs_f64())?;
+    let md = report_markdown(root, &rows, &snapshots, &drops, quick, started.elapsed().as_secs_f64())?;
     std::fs::write(out.join("seed.md"), md).map_err(|e| e.to_string())?;
     Ok(())
+}
+
+/// The droplets of one snapshot run at one time.
+struct DropletRow {
+    file: String,
+    scheme: &'static str,
+    /// The snapshot time asked for (the run's frame nearest it is within half a frame interval).
+    asked: f64,
+    droplets: super::droplets::Droplets,
+}
+
+/// The droplets of the fluid in the frame of run `dir` nearest `t`; None when the run stopped
+/// before `t` (its nearest frame is more than half a frame interval away).
+fn droplets_at(dir: &Path, t: f64, dx: f64) -> Result<Option<super::droplets::Droplets>, String> {
+    use crate::output::read::{frame_index, read_frame};
+    let index = frame_index(dir)?;
+    let Some((ft, path)) = index
+        .iter()
+        .min_by(|a, b| (a.0 - t).abs().total_cmp(&(b.0 - t).abs()))
+    else {
+        return Ok(None);
+    };
+    if (ft - t).abs() > 0.06 {
+        return Ok(None);
+    }
+    let frame = read_frame(path)?;
+    let fluid: Vec<[f32; 3]> = (0..frame.pos.len())
+        .filter(|&i| frame.owner[i].is_none() && !frame.air[i])
+        .map(|i| frame.pos[i])
+        .collect();
+    Ok(Some(super::droplets::count(&fluid, super::droplets::LINK_SPACINGS * dx)))
+}
+
+/// Which figure of the paper a seed scene's snapshots answer.
+fn paper_figure(file: &str) -> &'static str {
+    if file.contains("3d") {
+        "the paper's Fig. 4 (the 3D flow process: the water goes round the block, curling and splashing)"
+    } else {
+        "the paper's Fig. 2 (the 2D flow process, where it reports \"clear droplet splashing and an even pressure distribution\")"
+    }
 }
 
 fn report_markdown(
     root: &Path,
     rows: &[ClaimRow],
     snapshots: &[(String, Vec<(String, f64, String, String)>)],
+    drops: &[DropletRow],
     quick: bool,
     seconds: f64,
 ) -> Result<String, String> {
@@ -336,9 +392,10 @@ fn report_markdown(
             scene.particle_spacing
         );
     }
-    s.push_str("## Snapshots\n\nThe paper's scheme beside classic WCSPH (α = 0.02) at the same times, from the same run directories as the claim table; colour ranges fixed at 0..ρgH for pressure and 0..√(2gH) for speed (`sluice render`). 3D: a camera view (tank walls left out) and the mid-span slice.\n\n");
+    s.push_str("## Snapshots\n\nThe paper's scheme beside classic WCSPH (α = 0.02) at the same times, from the same run directories as the claim table; colour ranges fixed at 0..ρgH for pressure and 0..√(2gH) for speed (`sluice render`), and every snapshot of a case drawn at one zoom, the whole tank. 3D: a camera view (tank walls left out) and the mid-span slice. Times are given as t and as T = t√(g/H) (H = 0.4 m), the unit of the claim table. The paper prints its figures without times or colour scales, so these answer them in kind, not frame by frame.\n\n");
+    let t_scale = (G / H).sqrt();
     for (file, shots) in snapshots {
-        let _ = writeln!(s, "### {file}\n");
+        let _ = writeln!(s, "### {file}: {}\n", paper_figure(file));
         let mut keys: Vec<(String, String, String)> = vec![];
         for (_, t, field, view) in shots {
             let v = view.split('|').next().unwrap_or("").to_string();
@@ -347,21 +404,35 @@ fn report_markdown(
                 keys.push(k);
             }
         }
-        s.push_str("| t [s] | field | view | paper's scheme | classic WCSPH, α = 0.02 |\n|---|---|---|---|---|\n");
+        // Where the classic run has no frame, say why: its guard stopped it (the claim table's
+        // status at the snapshot spacing).
+        let snap_dim = if file.contains("3d") { 3 } else { 2 };
+        // The snapshot runs are the finest spacing of each case.
+        let snap_hdx = rows
+            .iter()
+            .filter(|r| r.dim == snap_dim && r.scheme == "paper")
+            .map(|r| r.h_over_dx)
+            .reduce(f64::max);
+        let classic_stop = rows
+            .iter()
+            .find(|r| r.scheme == "classic_0.02" && r.dim == snap_dim && Some(r.h_over_dx) == snap_hdx && r.status != "finished")
+            .map(|r| format!("— (stopped by its guard at t = {:.3} s, T = {:.2}: {})", r.end_time_s, r.end_time_s * t_scale, guard_gist(&r.status)));
+        s.push_str("| t [s] (T) | field | view | paper's scheme | classic WCSPH, α = 0.02 |\n|---|---|---|---|---|\n");
         for (t, field, view) in keys {
             let find = |scheme: &str| {
                 shots
                     .iter()
                     .find(|(k, tt, f, v)| k == scheme && format!("{tt:.3}") == t && f == &field && v.starts_with(&format!("{view}|")))
                     .map(|(_, _, _, v)| format!("![](seed/{})", v.split('|').nth(1).unwrap_or("")))
-                    .unwrap_or_else(|| "—".into())
+                    .unwrap_or_else(|| if scheme == "classic_0.02" { classic_stop.clone().unwrap_or_else(|| "—".into()) } else { "—".into() })
             };
-            let _ = writeln!(s, "| {t} | {field} | {view} | {} | {} |", find("paper"), find("classic_0.02"));
+            let tt: f64 = t.parse().unwrap_or(f64::NAN);
+            let _ = writeln!(s, "| {t} ({:.2}) | {field} | {view} | {} | {} |", tt * t_scale, find("paper"), find("classic_0.02"));
         }
         s.push('\n');
+        droplet_section(&mut s, file, drops, classic_stop.is_some());
     }
     s.push_str("## The claim, measured\n\n\"Smooth pressure and velocity distributions, and less of traditional SPH's pressure and velocity oscillation at boundaries\" (§3; nothing is quantified in the paper). Figures, each averaged over samples every ΔT = 0.05 (T = t√(g/H)) of the whole run: **p roughness** = RMS over fluid particles (free surface left out) of p_i minus the kernel-weighted mean of its fluid neighbours' pressure, / ρgH; **v roughness** the same for the velocity, / √(gH); **face noise** = RMS of the obstacle-face probe p/(ρgH) about its ΔT = 0.2 moving mean over 1.5 ≤ T ≤ T_end (the wall oscillation the paper speaks of). \"Traditional SPH\" is classic WCSPH with Monaghan's artificial viscosity at α = 0.02 and α = 0.1 and a density filter (summation once per advection step: without one, classic SPH ejects the particle in the tank's corner and the run stops at t = 0.03 s in 3D), no density diffusion; same walls, kernel, c0 and time step. Raw numbers: [seed/claim.csv](seed/claim.csv).\n\n| case | H/dx | scheme | particles | T_end | p roughness | v roughness | face noise | wall s | status |\n|---|---|---|---|---|---|---|---|---|---|\n");
-    let t_scale = (G / H).sqrt();
     for r in rows {
         let label = VARIANTS.iter().find(|v| v.key == r.scheme).map(|v| v.label).unwrap_or("?");
         let _ = writeln!(
@@ -406,6 +477,76 @@ fn report_markdown(
     s.push('\n');
     s.push_str(COST);
     Ok(s)
+}
+
+/// The first clause of a guard message: where and what (the full message is in the table).
+fn guard_gist(status: &str) -> String {
+    let density = status
+        .split("has density ")
+        .nth(1)
+        .and_then(|r| r.split_whitespace().next())
+        .and_then(|d| d.parse::<f64>().ok());
+    match density {
+        Some(d) => format!("a particle's density reached {:.2} ρ0, past the guard's 30 %", d / RHO0),
+        None => status.chars().take(80).collect(),
+    }
+}
+
+/// The droplets table of one case and a sentence that says what it shows.
+fn droplet_section(s: &mut String, file: &str, drops: &[DropletRow], classic_stopped: bool) {
+    use std::fmt::Write as _;
+    let t_scale = (G / H).sqrt();
+    let of = |scheme: &str| -> Vec<&DropletRow> { drops.iter().filter(|d| d.file == file && d.scheme == scheme).collect() };
+    let (paper, classic) = (of("paper"), of("classic_0.02"));
+    if paper.is_empty() {
+        return;
+    }
+    let _ = write!(
+        s,
+        "**Droplets.** Clusters of fluid particles apart from the main body of water (particles within {} dx of each other are one cluster; the largest is the body): all of them, those of at least {} particles in brackets, and the particles they hold.\n\n| t [s] (T) | paper's scheme | classic WCSPH, α = 0.02 |\n|---|---|---|\n",
+        super::droplets::LINK_SPACINGS,
+        super::droplets::SIZEABLE
+    );
+    let cell = |d: Option<&&DropletRow>| match d {
+        Some(d) => format!("{} ({}), {} particles", d.droplets.clusters, d.droplets.sizeable, d.droplets.particles),
+        None if classic_stopped => "— (stopped)".into(),
+        None => "—".into(),
+    };
+    for p in &paper {
+        let c = classic.iter().find(|c| c.asked == p.asked);
+        let _ = writeln!(s, "| {:.3} ({:.2}) | {} | {} |", p.asked, p.asked * t_scale, cell(Some(p)), cell(c));
+    }
+    // In words: where both ran, which sheds more; and the paper's own count at its times.
+    let both: Vec<(&DropletRow, &DropletRow)> = paper
+        .iter()
+        .filter_map(|p| classic.iter().find(|c| c.asked == p.asked).map(|c| (*p, *c)))
+        .collect();
+    let paper_max = paper.iter().map(|d| d.droplets.sizeable).max().unwrap_or(0);
+    let _ = write!(
+        s,
+        "\nThe paper's scheme shows {} of {} or more particles at these times",
+        match paper_max {
+            0 => "no droplet".to_owned(),
+            1 => "at most one droplet".to_owned(),
+            n => format!("at most {n} droplets"),
+        },
+        super::droplets::SIZEABLE
+    );
+    if both.is_empty() {
+        let _ = writeln!(s, "; classic SPH has no frame at them.\n");
+        return;
+    }
+    let more = both.iter().filter(|(p, c)| c.droplets.clusters > p.droplets.clusters).count();
+    let _ = writeln!(
+        s,
+        "; where both ran ({}), classic SPH sheds more detached clusters at {more} of {} times ({}).\n",
+        both.iter().map(|(p, _)| format!("T = {:.2}", p.asked * t_scale)).collect::<Vec<_>>().join(", "),
+        both.len(),
+        both.iter()
+            .map(|(p, c)| format!("{} against {}", p.droplets.clusters, c.droplets.clusters))
+            .collect::<Vec<_>>()
+            .join("; ")
+    );
 }
 
 /// A reading the numbers above cannot give by themselves (measured elsewhere, cited).

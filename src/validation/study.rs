@@ -15,6 +15,10 @@ pub struct Run {
     /// The `key=value` overrides of this run.
     pub settings: Vec<String>,
     pub error: f64,
+    /// The error with its sign (the metric's value); NaN where the point file has none.
+    pub signed: f64,
+    /// The metric's tolerance; infinite for a figure that is only reported.
+    pub tolerance: f64,
     pub wall_s: f64,
     pub particles: usize,
     pub steps: u64,
@@ -42,6 +46,8 @@ impl From<PointResult> for Run {
         Run {
             settings: p.settings,
             error: p.error.unwrap_or(f64::INFINITY),
+            signed: p.signed_error.unwrap_or(f64::NAN),
+            tolerance: p.tolerance.unwrap_or(f64::INFINITY),
             wall_s: p.wall_s.unwrap_or(f64::NAN),
             particles: p.particles,
             steps: p.steps,
@@ -65,17 +71,36 @@ fn mark_pareto(runs: &mut [Run]) {
     }
 }
 
-/// Least-squares slope of log|error| against log dx over runs that differ only in dx (failed
-/// runs left out), or `None` ("no order") unless |error| falls at every refinement: a slope
-/// fitted through a non-monotone series describes no convergence.
-pub fn convergence_orders(runs: &[Run]) -> Vec<(String, Option<f64>, usize)> {
-    let mut groups: Vec<(String, Vec<(f64, f64)>)> = vec![];
+/// What a series' errors say about its order of convergence.
+#[derive(Clone, Debug, PartialEq)]
+pub enum OrderFit {
+    /// The least-squares slope of log|error| against log dx: |error| falls at every refinement
+    /// and keeps its sign.
+    Order(f64),
+    /// |error| does not fall at every refinement: a slope would describe no convergence.
+    NotMonotone,
+    /// The error changes sign between these two spacings (coarser, finer): its magnitude passes
+    /// through zero there, and a slope through the small value would be an artefact of the
+    /// crossing (the Taylor–Green limiter's 6.18 of 2026-12-23), not an order.
+    CrossesZero(f64, f64),
+    /// One spacing only: the study measures no order.
+    OneResolution,
+    /// The finest spacing's error is below what the metric resolves: a slope through it would
+    /// measure the metric's scatter.
+    BelowResolution(f64),
+}
+
+/// The order of every series (runs that differ only in dx; failed runs left out), as
+/// [`OrderFit`] tells it; `resolves` is the smallest error the metric tells from zero (0 when
+/// unknown).
+pub fn convergence_orders(runs: &[Run], resolves: f64) -> Vec<(String, OrderFit, usize)> {
+    let mut groups: Vec<(String, Vec<(f64, f64, f64)>)> = vec![];
     for r in runs.iter().filter(|r| r.failure.is_none()) {
         let key = match r.series_key() {
             k if k.is_empty() => "(baseline)".to_owned(),
             k => k,
         };
-        let point = (r.dx.ln(), r.error.abs().max(1e-300).ln());
+        let point = (r.dx, r.error.abs().max(1e-300), r.signed);
         match groups.iter_mut().find(|g| g.0 == key) {
             Some(g) => g.1.push(point),
             None => groups.push((key, vec![point])),
@@ -83,20 +108,43 @@ pub fn convergence_orders(runs: &[Run]) -> Vec<(String, Option<f64>, usize)> {
     }
     groups
         .into_iter()
-        .filter(|g| g.1.len() >= 2)
         .map(|(key, mut pts)| {
-            // Coarsest first: ln dx falls, so ln|error| must fall with it.
+            // Coarsest first: dx falls, so |error| must fall with it.
             pts.sort_by(|a, b| b.0.total_cmp(&a.0));
-            let monotone = pts.windows(2).all(|w| w[1].1 < w[0].1);
-            let order = monotone.then(|| super::cases::series::least_squares_slope(&pts));
-            (key, order, pts.len())
+            let n = pts.len();
+            let crossing = pts
+                .windows(2)
+                .find(|w| w[0].2.is_finite() && w[1].2.is_finite() && w[0].2.signum() != w[1].2.signum());
+            let fit = if n < 2 {
+                OrderFit::OneResolution
+            } else if pts[n - 1].1 < resolves {
+                OrderFit::BelowResolution(resolves)
+            } else if let Some(w) = crossing {
+                OrderFit::CrossesZero(w[0].0, w[1].0)
+            } else if pts.windows(2).all(|w| w[1].1 < w[0].1) {
+                let logs: Vec<(f64, f64)> = pts.iter().map(|p| (p.0.ln(), p.1.ln())).collect();
+                OrderFit::Order(super::cases::series::least_squares_slope(&logs))
+            } else {
+                OrderFit::NotMonotone
+            };
+            (key, fit, n)
         })
         .collect()
 }
 
 /// An order as the tables print it.
-pub fn order_text(order: Option<f64>) -> String {
-    order.map_or("no order (not monotone)".into(), |o| format!("{o:.2}"))
+pub fn order_text(order: &OrderFit) -> String {
+    match order {
+        OrderFit::Order(o) => format!("{o:.2}"),
+        OrderFit::NotMonotone => "no order (the error does not fall at every refinement)".into(),
+        OrderFit::CrossesZero(a, b) => {
+            format!("no order: the error changes sign between dx = {a} and {b} (it crosses zero)")
+        }
+        OrderFit::OneResolution => "no order: one resolution only".into(),
+        OrderFit::BelowResolution(r) => {
+            format!("no order: the finest error is below the ±{r:.4} the metric resolves")
+        }
+    }
 }
 
 /// Runs the study of `case` over `varies` point by point (the same entry a batch task runs,
@@ -155,7 +203,7 @@ pub fn collect(dir: &Path) -> Result<Vec<Run>, String> {
     };
     let mut runs: Vec<Run> = points.into_iter().map(Run::from).collect();
     mark_pareto(&mut runs);
-    let orders = convergence_orders(&runs);
+    let orders = convergence_orders(&runs, 0.0);
     std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
     let mut csv = String::from("settings,dx,particles,steps,wall_s,error,pareto\n");
     let mut md = format!(
@@ -191,15 +239,15 @@ pub fn collect(dir: &Path) -> Result<Vec<Run>, String> {
     }
     let _ = writeln!(
         md,
-        "\nObserved convergence order (slope of log error against log dx, fitted only where the error falls at every refinement):\n\n| series | order | runs |\n|---|---|---|"
+        "\nObserved convergence order (slope of log error against log dx, fitted only where the error falls at every refinement and keeps its sign):\n\n| series | order | runs |\n|---|---|---|"
     );
     for (key, order, n) in &orders {
-        let _ = writeln!(md, "| `{key}` | {} | {n} |", order_text(*order));
+        let _ = writeln!(md, "| `{key}` | {} | {n} |", order_text(order));
     }
     let _ = writeln!(md, "\n![error against wall time](study.png)");
     write_atomic(&dir.join("study.csv"), csv.as_bytes()).map_err(|e| e.to_string())?;
     write_atomic(&dir.join("study.md"), md.as_bytes()).map_err(|e| e.to_string())?;
-    plot(&runs, case, &metric_name, &dir.join("study.png"))?;
+    plot(&runs, case, &metric_name, &PlotStyle::default(), &dir.join("study.png"))?;
     Ok(runs)
 }
 
@@ -211,11 +259,62 @@ fn legend_label(key: &str) -> String {
         .replace(':', " ")
 }
 
-fn plot(runs: &[Run], case: &str, metric: &str, path: &Path) -> Result<(), String> {
+/// How a study's plot names its series and where its errors stop meaning anything.
+#[derive(Clone, Debug, Default)]
+pub struct PlotStyle {
+    /// Short labels by series key (a key not listed is drawn with its settings).
+    pub labels: Vec<(String, String)>,
+    /// Errors below this are not resolved by the metric: drawn at it, hollow (0: none).
+    pub floor: f64,
+}
+
+impl PlotStyle {
+    fn label(&self, key: &str) -> String {
+        match self.labels.iter().find(|(k, _)| k == key) {
+            Some((_, l)) => l.clone(),
+            None if key.is_empty() => "baseline".into(),
+            None => legend_label(key),
+        }
+    }
+}
+
+/// A marker of series `k` at `at`: shapes cycle (circle, triangle, square, diamond) and shrink
+/// with `k`, all drawn as outlines, so runs of two series at the same point both show.
+fn marker(k: usize, at: (i32, i32), colour: RGBAColor, filled: bool) -> Vec<PathElement<(i32, i32)>> {
+    let r = 9 - 2 * (k % 4) as i32;
+    let (x, y) = at;
+    let style = if filled {
+        colour.stroke_width(3)
+    } else {
+        colour.stroke_width(1)
+    };
+    let ring = |pts: Vec<(i32, i32)>| {
+        let mut p = pts.clone();
+        p.push(pts[0]);
+        PathElement::new(p, style)
+    };
+    let shape = match (k / 4 + k) % 4 {
+        0 => ring((0..16)
+            .map(|i| {
+                let a = i as f64 * std::f64::consts::TAU / 16.0;
+                (x + (r as f64 * a.cos()).round() as i32, y + (r as f64 * a.sin()).round() as i32)
+            })
+            .collect()),
+        1 => ring(vec![(x, y - r), (x + r, y + r), (x - r, y + r)]),
+        2 => ring(vec![(x - r, y - r), (x + r, y - r), (x + r, y + r), (x - r, y + r)]),
+        _ => ring(vec![(x, y - r), (x + r, y), (x, y + r), (x - r, y)]),
+    };
+    vec![shape]
+}
+
+/// Error against wall time on log axes, one colour and marker per series joined by dx, the
+/// Pareto front circled; the legend beside the chart, so it covers no run.
+pub fn plot(runs: &[Run], case: &str, metric: &str, style: &PlotStyle, path: &Path) -> Result<(), String> {
     super::plot::register_font();
+    let shown = |r: &Run| r.error.max(style.floor);
     let pos: Vec<&Run> = runs
         .iter()
-        .filter(|r| r.error > 0.0 && r.error.is_finite() && r.wall_s > 0.0)
+        .filter(|r| shown(r) > 0.0 && r.error.is_finite() && r.wall_s > 0.0)
         .collect();
     if pos.is_empty() {
         return Err("no run with a positive error to plot".into());
@@ -224,12 +323,13 @@ fn plot(runs: &[Run], case: &str, metric: &str, path: &Path) -> Result<(), Strin
         (a.0.min(r.wall_s), a.1.max(r.wall_s))
     });
     let (e0, e1) = pos.iter().fold((f64::MAX, f64::MIN), |a, r| {
-        (a.0.min(r.error), a.1.max(r.error))
+        (a.0.min(shown(r)), a.1.max(shown(r)))
     });
-    let root = BitMapBackend::new(path, (900, 600)).into_drawing_area();
+    let root = BitMapBackend::new(path, (1100, 600)).into_drawing_area();
     let e = |e: DrawingAreaErrorKind<_>| format!("plot {}: {e}", path.display());
     root.fill(&WHITE).map_err(e)?;
-    let mut chart = ChartBuilder::on(&root)
+    let (area, legend) = root.split_horizontally(800);
+    let mut chart = ChartBuilder::on(&area)
         .caption(format!("{case}: error against cost"), ("sans-serif", 22))
         .margin(14)
         .x_label_area_size(44)
@@ -255,64 +355,104 @@ fn plot(runs: &[Run], case: &str, metric: &str, path: &Path) -> Result<(), Strin
         }
     }
     for (k, key) in keys.iter().enumerate() {
-        let colour = Palette99::pick(k).to_rgba();
-        let mut pts: Vec<(f64, f64, f64)> = pos
+        let colour = crate::validation::plot::series_colour(k);
+        let mut pts: Vec<(f64, f64, f64, bool)> = pos
             .iter()
             .filter(|r| r.series_key() == *key)
-            .map(|r| (r.dx, r.wall_s, r.error))
+            .map(|r| (r.dx, r.wall_s, shown(r), r.error >= style.floor))
             .collect();
         pts.sort_by(|a, b| b.0.total_cmp(&a.0));
-        let label = if key.is_empty() {
-            "baseline".to_owned()
-        } else {
-            legend_label(key)
-        };
         chart
             .draw_series(LineSeries::new(
                 pts.iter().map(|p| (p.1, p.2)),
                 colour.stroke_width(2),
             ))
-            .map_err(e)?
-            .label(label)
-            .legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
-            });
-        chart
-            .draw_series(
-                pts.iter()
-                    .map(|p| Circle::new((p.1, p.2), 4, colour.filled())),
-            )
             .map_err(e)?;
+        for p in &pts {
+            chart
+                .draw_series(std::iter::once(EmptyElement::at((p.1, p.2)) + {
+                    let m = marker(k, (0, 0), colour, p.3);
+                    m.into_iter().next().expect("a marker")
+                }))
+                .map_err(e)?;
+        }
     }
     let mut front: Vec<(f64, f64)> = pos
         .iter()
         .filter(|r| r.pareto)
-        .map(|r| (r.wall_s, r.error))
+        .map(|r| (r.wall_s, shown(r)))
         .collect();
     front.sort_by(|a, b| a.0.total_cmp(&b.0));
     chart
         .draw_series(
             front
                 .iter()
-                .map(|p| Circle::new(*p, 9, BLACK.stroke_width(2))),
+                .map(|p| Circle::new(*p, 13, BLACK.stroke_width(1))),
         )
-        .map_err(e)?
-        .label("Pareto front")
-        .legend(|(x, y)| Circle::new((x + 10, y), 6, BLACK.stroke_width(2)));
+        .map_err(e)?;
     chart
         .draw_series(LineSeries::new(front, BLACK.stroke_width(1)))
         .map_err(e)?;
-    chart
-        .configure_series_labels()
-        // Cheap and accurate at once is the corner no run reaches: the legend never hides one.
-        .position(SeriesLabelPosition::LowerLeft)
-        .label_font(("sans-serif", 13))
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .draw()
+    // The legend, in its own area: marker, line and label per series, then the front.
+    let text = ("sans-serif", 14).into_font();
+    let mut y = 60;
+    for (k, key) in keys.iter().enumerate() {
+        let colour = crate::validation::plot::series_colour(k);
+        legend
+            .draw(&PathElement::new(vec![(8, y), (40, y)], colour.stroke_width(2)))
+            .map_err(e)?;
+        for m in marker(k, (24, y), colour, true) {
+            legend.draw(&m).map_err(e)?;
+        }
+        for (line, chunk) in wrap(&style.label(key), 30).iter().enumerate() {
+            legend
+                .draw(&Text::new(chunk.clone(), (50, y - 8 + 16 * line as i32), text.clone()))
+                .map_err(e)?;
+            if line > 0 {
+                y += 16;
+            }
+        }
+        y += 28;
+    }
+    legend
+        .draw(&Circle::new((24, y), 13, BLACK.stroke_width(1)))
         .map_err(e)?;
+    legend
+        .draw(&Text::new("Pareto front", (50, y - 8), text.clone()))
+        .map_err(e)?;
+    if style.floor > 0.0 {
+        y += 32;
+        for (line, chunk) in wrap(
+            &format!("thin outline: error below what the metric resolves ({:.2e}), drawn there", style.floor),
+            30,
+        )
+        .iter()
+        .enumerate()
+        {
+            legend
+                .draw(&Text::new(chunk.clone(), (8, y + 16 * line as i32), text.clone()))
+                .map_err(e)?;
+        }
+    }
     root.present().map_err(e)?;
     Ok(())
+}
+
+/// `s` broken into lines of at most `width` characters at spaces.
+fn wrap(s: &str, width: usize) -> Vec<String> {
+    let mut lines = vec![String::new()];
+    for word in s.split(' ') {
+        let last = lines.last_mut().expect("one line");
+        if !last.is_empty() && last.chars().count() + 1 + word.chars().count() > width {
+            lines.push(word.to_owned());
+        } else {
+            if !last.is_empty() {
+                last.push(' ');
+            }
+            last.push_str(word);
+        }
+    }
+    lines
 }
 
 #[cfg(test)]
@@ -321,13 +461,17 @@ mod tests {
     //! cross product has one run per combination, and a `with=` bundle sets all its assignments.
     use super::*;
 
-    /// Orders are fitted only through series whose error falls at every refinement. Checked
-    /// broken once: without the monotone test the second series reads order 0.50 instead of None.
+    /// Orders are fitted only through series whose error falls at every refinement and keeps
+    /// its sign. Checked broken once: without the monotone test the second series reads order
+    /// 0.50 instead of no order; without the sign test the third, whose error goes 0.4, 0.1,
+    /// −0.0001 (the Taylor–Green limiter's crossing), reads an order of 6.3.
     #[test]
-    fn orders_only_through_monotone_series() {
-        let run = |key: &str, dx: f64, error: f64| Run {
+    fn orders_only_through_monotone_series_of_one_sign() {
+        let run = |key: &str, dx: f64, signed: f64| Run {
             settings: vec![format!("particle_spacing={dx}"), key.to_owned()],
-            error,
+            error: signed.abs(),
+            signed,
+            tolerance: 1.0,
             wall_s: 1.0,
             particles: 1,
             steps: 1,
@@ -342,12 +486,21 @@ mod tests {
             run("a=2", 0.04, 0.4),
             run("a=2", 0.02, 0.1),
             run("a=2", 0.01, 0.2),
+            run("a=3", 0.04, 0.4),
+            run("a=3", 0.02, 0.1),
+            run("a=3", 0.01, -0.0001),
+            run("a=4", 0.01, 0.3),
         ];
-        let orders = convergence_orders(&runs);
-        assert_eq!(orders.len(), 2);
-        assert!((orders[0].1.unwrap() - 2.0).abs() < 1e-9, "{orders:?}");
-        assert_eq!(orders[1].1, None, "{orders:?}");
-        assert_eq!(order_text(None), "no order (not monotone)");
+        let orders = convergence_orders(&runs, 0.0);
+        assert_eq!(orders.len(), 4);
+        let OrderFit::Order(o) = orders[0].1 else {
+            panic!("{orders:?}")
+        };
+        assert!((o - 2.0).abs() < 1e-9, "{orders:?}");
+        assert_eq!(orders[1].1, OrderFit::NotMonotone, "{orders:?}");
+        assert_eq!(orders[2].1, OrderFit::CrossesZero(0.02, 0.01), "{orders:?}");
+        assert_eq!(orders[3].1, OrderFit::OneResolution, "{orders:?}");
+        assert!(order_text(&orders[2].1).contains("crosses zero"));
     }
 
     #[test]

@@ -89,6 +89,13 @@ pub struct PointResult {
     /// The name of the metric taken as the error.
     pub metric: Option<String>,
     pub error: Option<f64>,
+    /// The metric's value with its sign (`error` is its magnitude): a series whose sign changes
+    /// crosses zero between two spacings rather than converging. Absent in older files.
+    #[serde(default)]
+    pub signed_error: Option<f64>,
+    /// The metric's tolerance (absent for a figure that is only reported, and in older files).
+    #[serde(default)]
+    pub tolerance: Option<f64>,
     pub wall_s: Option<f64>,
     pub particles: usize,
     pub steps: u64,
@@ -143,6 +150,8 @@ pub fn run_point(spec: &StudySpec, index: usize, dir: &Path) -> Result<PointResu
         settings: settings.clone(),
         metric: None,
         error: None,
+        signed_error: None,
+        tolerance: None,
         wall_s: None,
         particles: 0,
         steps: 0,
@@ -171,6 +180,8 @@ pub fn run_point(spec: &StudySpec, index: usize, dir: &Path) -> Result<PointResu
             eprintln!("  {} = {:.4}, {:.1} s wall", m.name, m.value, r.wall_s);
             result.metric = Some(m.name.clone());
             result.error = Some(m.value.abs()).filter(|e| e.is_finite());
+            result.signed_error = Some(m.value).filter(|e| e.is_finite());
+            result.tolerance = Some(m.tolerance).filter(|t| t.is_finite());
             result.wall_s = Some(r.wall_s);
             result.particles = r.particles;
             result.steps = r.steps;
