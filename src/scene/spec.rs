@@ -297,8 +297,7 @@ pub enum ShapeSpec {
         center: Vec<f64>,
         radius: f64,
     },
-    /// A simple polygon (2D), vertices in order: `[[x, y], ..]` as every other vector of a
-    /// scene (RON's tuple form `[(x, y), ..]` is read too).
+    /// A simple polygon (2D), vertices in order: `[[x, y], ..]` (or RON's `[(x, y), ..]`).
     Polygon {
         #[serde(with = "super::vertices")]
         vertices: Vec<[f64; 2]>,

@@ -7,7 +7,10 @@ pub mod droplets;
 pub mod plot;
 pub mod report;
 pub mod seed;
+mod seed_page;
+mod seed_variants;
 pub mod study;
+pub mod study_plot;
 pub mod study_points;
 pub mod study_slurm;
 

@@ -293,3 +293,52 @@ pub fn cross_product(varies: &[String]) -> Result<Vec<Vec<String>>, String> {
     }
     Ok(runs)
 }
+
+/// One run of the study.
+#[derive(Clone, Debug)]
+pub struct Run {
+    /// The `key=value` overrides of this run.
+    pub settings: Vec<String>,
+    pub error: f64,
+    /// The error with its sign (the metric's value); NaN where the point file has none.
+    pub signed: f64,
+    /// The metric's tolerance; infinite for a figure that is only reported.
+    pub tolerance: f64,
+    pub wall_s: f64,
+    pub particles: usize,
+    pub steps: u64,
+    pub dx: f64,
+    pub pareto: bool,
+    /// Why the run stopped, when it failed (its error is then infinite).
+    pub failure: Option<String>,
+}
+
+impl Run {
+    /// The run's settings other than the resolution: runs with the same key form one series.
+    pub fn series_key(&self) -> String {
+        let key: Vec<&str> = self
+            .settings
+            .iter()
+            .filter(|s| !s.starts_with("particle_spacing="))
+            .map(|s| s.as_str())
+            .collect();
+        key.join(" ")
+    }
+}
+
+impl From<PointResult> for Run {
+    fn from(p: PointResult) -> Self {
+        Run {
+            settings: p.settings,
+            error: p.error.unwrap_or(f64::INFINITY),
+            signed: p.signed_error.unwrap_or(f64::NAN),
+            tolerance: p.tolerance.unwrap_or(f64::INFINITY),
+            wall_s: p.wall_s.unwrap_or(f64::NAN),
+            particles: p.particles,
+            steps: p.steps,
+            dx: p.dx.unwrap_or(f64::NAN),
+            pareto: false,
+            failure: p.failure,
+        }
+    }
+}
