@@ -22,5 +22,6 @@ pub mod smoothing;
 pub mod summation;
 pub mod turbulence;
 pub mod vector;
+pub mod wide;
 pub mod viscosity;
 pub mod wall_force;

@@ -162,17 +162,22 @@ fn gather<const D: usize, T: Send + Sync + Copy>(
     zero: T,
     rate: impl Fn(usize, &Peer<D>, &[Pair<D>]) -> T + Sync,
 ) -> u64 {
-    out.par_iter_mut()
-        .enumerate()
-        .with_min_len(256)
-        .for_each(|(i, o)| {
-            let me = &peers[i];
-            *o = if !me.is_wall() {
-                rate(i, me, list.of(i))
-            } else {
-                zero
-            };
-        });
+    const TASK: usize = 256;
+    out.par_chunks_mut(TASK).enumerate().for_each(|(c, chunk)| {
+        // The loop compiled twice, the second with AVX2 and FMA, taken where the CPU has them
+        // (src/core/wide.rs): the same operations, the same bits.
+        super::wide::run(|| {
+            for (k, o) in chunk.iter_mut().enumerate() {
+                let i = c * TASK + k;
+                let me = &peers[i];
+                *o = if !me.is_wall() {
+                    rate(i, me, list.of(i))
+                } else {
+                    zero
+                };
+            }
+        })
+    });
     list.pair_count() as u64
 }
 

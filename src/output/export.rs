@@ -183,6 +183,9 @@ pub struct Summary {
     /// Hash of the final particle state (equal hashes: bitwise-identical runs). A split run
     /// hashes its particles in id order, so its hash is the same on any rank count.
     pub state_hash: String,
+    /// The instruction set the pair loops ran with: `avx2+fma` where the CPU has it, `baseline`
+    /// otherwise or under `SLUICE_PORTABLE=1` (the same bits either way: src/core/wide.rs).
+    pub pair_loops: &'static str,
     /// Ranks the run was split across (1: one process, not split).
     pub ranks: usize,
     /// A split run: where its ranks ran and what their exchanges cost.
@@ -291,6 +294,7 @@ pub fn summary<const D: usize>(world: &World, wall_time_s: f64) -> Summary {
             .map(|l| l.frames.len())
             .unwrap_or(0),
         state_hash: format!("{:016x}", crate::sim::state::hash_particles(p)),
+        pair_loops: if crate::core::wide::wide_path() { "avx2+fma" } else { "baseline" },
         ranks: split.map_or(1, |d| d.comm.size()),
         split: split_report,
     }

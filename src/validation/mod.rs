@@ -44,7 +44,15 @@ impl Metric {
     /// The tolerance as the report prints it.
     pub fn tolerance_text(&self) -> String {
         if self.tolerance.is_finite() {
-            format!("{}", self.tolerance)
+            // A tolerance computed from a formula (2^-0.6, ln 2) prints to four decimals, not
+            // its seventeen digits; a written one (0.05, 120) prints as written.
+            let written = format!("{}", self.tolerance);
+            if written.len() <= 8 {
+                written
+            } else {
+                let short = format!("{:.4}", self.tolerance);
+                short.trim_end_matches('0').trim_end_matches('.').to_owned()
+            }
         } else {
             "— (reported)".into()
         }
@@ -155,5 +163,22 @@ impl std::ops::AddAssign for NetCount {
     fn add_assign(&mut self, o: Self) {
         self.put_backs += o.put_backs;
         self.fluid_particle_steps += o.fluid_particle_steps;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Metric;
+
+    #[test]
+    fn a_tolerance_prints_as_written_or_to_four_decimals() {
+        let with = |tolerance: f64| {
+            Metric { tolerance, ..Metric::reported("m".into(), 0.0, "", "") }.tolerance_text()
+        };
+        assert_eq!(with(0.05), "0.05");
+        assert_eq!(with(120.0), "120");
+        assert_eq!(with(2f64.powf(-0.6)), "0.6598");
+        assert_eq!(with(2f64.ln()), "0.6931");
+        assert_eq!(Metric::reported("m".into(), 0.0, "", "").tolerance_text(), "— (reported)");
     }
 }

@@ -1,0 +1,74 @@
+//! Contract (issue 39 item 4): the wider instruction set changes nothing but speed. The pair
+//! loops are compiled twice, the second with AVX2 and FMA (src/core/wide.rs), and the binary takes
+//! the wide form where the CPU has it; `SLUICE_PORTABLE=1` forces the baseline form. Runs of
+//! the seed's 2D case (walls, an obstacle, the paper's C_RL impedance, full dissipation), the
+//! Buchner dam break (the limiter, the clamped wall state) and the coarse 3D SPHERIC box end
+//! with the same state hash both ways — bitwise, because every operation is a correctly rounded
+//! IEEE one in either form and Rust never fuses a multiply with an add — and each summary says
+//! which form ran. On a CPU without AVX2 both runs are the baseline form and the test says so.
+//! Broken once (2026-12-24): continuity's sum taken with `mul_add` in the wide form only (what
+//! "use the FMA we have" would do) gave 66018ea22a1463d0 against b4c7ef80795c6b28 on the first
+//! scene and the test failed there; a summary without `pair_loops` failed the form check.
+
+use std::path::Path;
+use std::process::Command;
+
+fn run(scene: &str, portable: bool) -> (String, String) {
+    let out = std::env::temp_dir().join(format!(
+        "sluice-simd-{}-{}-{}",
+        std::process::id(),
+        scene.replace('/', "_"),
+        portable
+    ));
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_sluice"));
+    cmd.args([
+        "run",
+        &format!("scenes/{scene}"),
+        "--headless",
+        "--until",
+        "0.02",
+        "--quiet",
+        "--force",
+        "--out",
+    ])
+    .arg(&out)
+    .current_dir(env!("CARGO_MANIFEST_DIR"));
+    if portable {
+        cmd.env("SLUICE_PORTABLE", "1");
+    } else {
+        cmd.env_remove("SLUICE_PORTABLE");
+    }
+    let status = cmd.status().expect("sluice runs");
+    assert!(status.success(), "{scene}: {status}");
+    let summary = std::fs::read_to_string(Path::new(&out).join("summary.json")).unwrap();
+    let _ = std::fs::remove_dir_all(&out);
+    let field = |name: &str| {
+        let v: serde_json::Value = serde_json::from_str(&summary).unwrap();
+        v[name].as_str().unwrap_or_default().to_owned()
+    };
+    (field("state_hash"), field("pair_loops"))
+}
+
+#[test]
+fn the_wide_and_the_portable_pair_loops_give_the_same_bits() {
+    for scene in [
+        "dam_break_obstacle_2d.ron",
+        "dam_break_2d.ron",
+        "hard/spheric_3d_coarse.ron",
+    ] {
+        let (wide, wide_form) = run(scene, false);
+        let (portable, portable_form) = run(scene, true);
+        println!("{scene}: {wide} ({wide_form}) against {portable} ({portable_form})");
+        if wide_form == "baseline" {
+            println!("{scene}: this CPU has no AVX2 and FMA, so both runs took the baseline form");
+        }
+        assert_eq!(
+            portable_form, "baseline",
+            "SLUICE_PORTABLE=1 must force the baseline form"
+        );
+        assert_eq!(
+            wide, portable,
+            "{scene}: the {wide_form} pair loops changed the bits"
+        );
+    }
+}
