@@ -14,6 +14,8 @@ use std::collections::BTreeMap;
 use std::path::PathBuf;
 use std::time::Instant;
 
+pub(super) use super::bench_cases::{Length, SEED_3D_PAPER, cases};
+
 #[derive(Args, Debug, Clone)]
 pub struct BenchArgs {
     /// Write the records as JSON here.
@@ -72,24 +74,8 @@ pub struct Record {
     pub extrapolated: bool,
 }
 
-/// How long a case runs.
-#[derive(Clone, Copy, Debug)]
-pub(super) enum Length {
-    /// A fixed number of advection steps (throughput).
-    Steps,
-    /// At most this many advection steps after one warm-up step (large cases).
-    FewSteps(u64),
-    /// To T = t·√(2g/a) = 2.5 of the Martin & Moyce column (a = 1 m): time to solution, with the
-    /// surge-front error against the table.
-    ToMartinMoyce,
-}
-
 /// Martin & Moyce's table, as the tests use it.
 const MM_TABLE: &str = include_str!("../../tests/data/mm1952_surge_front.csv");
-
-/// The seed's 3D case at the paper's spacing: run only if the memory measured at the next
-/// coarser spacing says it fits, else extrapolated from it.
-pub(super) const SEED_3D_PAPER: &str = "seed_3d_dx0.002";
 
 /// A case's scene: loaded with its overrides; a case of a fixed number of steps gets an end it
 /// never reaches.
@@ -121,71 +107,6 @@ fn available_bytes() -> Option<f64> {
     Some(kb * 1024.0)
 }
 
-/// (name, scene file, overrides, length)
-pub(super) fn cases() -> Vec<(&'static str, &'static str, Vec<String>, Length)> {
-    vec![
-        (
-            "dam_break_2d_100k",
-            "scenes/dam_break_2d.ron",
-            vec!["particle_spacing=0.0028".into()],
-            Length::Steps,
-        ),
-        (
-            // dam_break_2d_100k with `Turbulence` named: what the eddy viscosity and the wall law
-            // cost, as a ratio to the case above measured in the same run.
-            "turbulent_2d_100k",
-            "scenes/dam_break_2d.ron",
-            vec![
-                "particle_spacing=0.0028".into(),
-                r#"effects=["Gravity","Viscosity","KernelCorrection","PressureFloor","Turbulence"]"#.into(),
-            ],
-            Length::Steps,
-        ),
-        (
-            "spheric_3d_100k",
-            "scenes/spheric_test2_3d.ron",
-            vec!["particle_spacing=0.025".into()],
-            Length::Steps,
-        ),
-        (
-            "seed_3d_dx0.01",
-            "scenes/dam_break_obstacle_3d.ron",
-            vec!["particle_spacing=0.01".into()],
-            Length::FewSteps(10),
-        ),
-        (
-            "seed_3d_dx0.005",
-            "scenes/dam_break_obstacle_3d.ron",
-            vec!["particle_spacing=0.005".into()],
-            Length::FewSteps(4),
-        ),
-        (
-            "seed_3d_dx0.004",
-            "scenes/dam_break_obstacle_3d.ron",
-            vec!["particle_spacing=0.004".into()],
-            Length::FewSteps(3),
-        ),
-        (
-            SEED_3D_PAPER,
-            "scenes/dam_break_obstacle_3d.ron",
-            vec!["particle_spacing=0.002".into()],
-            Length::FewSteps(2),
-        ),
-        (
-            "dambreak_val2d_dx0.01",
-            "scenes/bench/dambreak_val2d.ron",
-            vec!["particle_spacing=0.01".into()],
-            Length::ToMartinMoyce,
-        ),
-        (
-            "dambreak_val2d_dx0.005",
-            "scenes/bench/dambreak_val2d.ron",
-            vec!["particle_spacing=0.005".into()],
-            Length::ToMartinMoyce,
-        ),
-    ]
-}
-
 pub(super) fn measure(
     name: &str,
     scene: SceneSpec,
@@ -202,7 +123,7 @@ pub(super) fn measure(
     let warmup = match length {
         Length::Steps => 5,
         Length::FewSteps(_) => 1,
-        Length::ToMartinMoyce => 0,
+        Length::ToMartinMoyce | Length::ToTime(_) => 0,
     };
     for _ in 0..warmup {
         app.update();
@@ -229,10 +150,17 @@ pub(super) fn measure(
                 app.update();
             }
         }
+        Length::ToTime(t) => {
+            app.world_mut().resource_mut::<SimClock>().end_time = t;
+            while *app.world().resource::<crate::sim::SimStatus>() == crate::sim::SimStatus::Running
+            {
+                app.update();
+            }
+        }
     }
     let wall = start.elapsed().as_secs_f64();
     let surge_front_max_error = match length {
-        Length::Steps | Length::FewSteps(_) => None,
+        Length::Steps | Length::FewSteps(_) | Length::ToTime(_) => None,
         Length::ToMartinMoyce => {
             let sim = crate::sim::probes::scaled_series(app.world_mut(), "front", t_scale, 1.0)
                 .expect("the case has a surge-front probe");

@@ -3,6 +3,7 @@
 pub mod accuracy;
 pub mod bench;
 pub mod bench_baseline;
+mod bench_cases;
 pub mod bench_effects;
 pub mod scaling;
 pub mod render;

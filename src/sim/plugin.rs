@@ -49,6 +49,12 @@ impl<const D: usize> Plugin for SphCorePlugin<D> {
             .init_resource::<SubstepDt>()
             .insert_resource(ActiveScene(scene.clone()))
             .init_schedule(AcousticSchedule)
+            // The sub-step's systems form one chain, so a thread pool has nothing to run beside
+            // them; on the calling thread they reach the core's rayon loops without a hand-off
+            // (`run_acoustic_substeps`).
+            .edit_schedule(AcousticSchedule, |s| {
+                s.set_executor(bevy::ecs::schedule::SingleThreadedExecutor::new());
+            })
             .configure_sets(
                 FixedUpdate,
                 (

@@ -94,6 +94,18 @@ pub(crate) fn rebin<const D: usize>(st: &mut SphState<D>) {
     }
 }
 
+/// Runs `f` on one of the rayon pool's threads. A stage runs a dozen parallel passes; called
+/// from outside the pool (bevy's executor thread), each pass is handed to the pool and waited
+/// for (a futex wake and wait each), while from a pool thread a pass starts at once: 1.43x on
+/// a 4,583-particle dam break, the same bits (docs/performance.md).
+fn on_pool_thread<R: Send>(f: impl FnOnce() -> R + Send) -> R {
+    if rayon::current_thread_index().is_some() {
+        f()
+    } else {
+        rayon::scope(|_| f())
+    }
+}
+
 /// Neighbour lists from the current grid and smoothing lengths.
 pub(crate) fn rebuild_neighbours<const D: usize>(st: &mut SphState<D>) {
     let mut unlisted = vec![];
@@ -122,12 +134,16 @@ pub fn bin_and_list<const D: usize>(
     mut work: ResMut<WorkCounters>,
 ) {
     let t0 = Instant::now();
-    if st.scheme.adaptive() {
-        rebin(&mut st);
-    } else {
-        rebuild_lists(&mut st);
-        work.neighbour_pairs += st.neighbours.pair_count() as u64;
-    }
+    let st = &mut *st;
+    // Local work, no exchange: it may take a pool thread in a split run too.
+    on_pool_thread(|| {
+        if st.scheme.adaptive() {
+            rebin(st);
+        } else {
+            rebuild_lists(st);
+            work.neighbour_pairs += st.neighbours.pair_count() as u64;
+        }
+    });
     timers.add(Stage::Bin, t0);
 }
 
@@ -155,20 +171,29 @@ pub fn run_acoustic_substeps<const D: usize>(world: &mut World) {
             (p.len() as u64, p.fluid_count() as u64)
         }
     };
-    while used < dt_adv * (1.0 - 1e-9) {
-        let dt_ac = {
-            let st = world.resource::<SphState<D>>();
-            agreed(integrate::acoustic_dt(&st.particles, &st.scheme) as f64)
-        };
-        let dt = dt_ac.min(dt_adv - used);
-        world.resource_mut::<SubstepDt>().0 = dt as f32;
-        world.run_schedule(AcousticSchedule);
-        used += dt;
-        let mut clock = world.resource_mut::<SimClock>();
-        clock.acoustic_steps += 1;
-        clock.dt_acoustic = dt;
-        clock.particle_steps += n;
-        clock.fluid_particle_steps += n_fluid;
+    let mut sub_steps = |world: &mut World| {
+        while used < dt_adv * (1.0 - 1e-9) {
+            let dt_ac = {
+                let st = world.resource::<SphState<D>>();
+                agreed(integrate::acoustic_dt(&st.particles, &st.scheme) as f64)
+            };
+            let dt = dt_ac.min(dt_adv - used);
+            world.resource_mut::<SubstepDt>().0 = dt as f32;
+            world.run_schedule(AcousticSchedule);
+            used += dt;
+            let mut clock = world.resource_mut::<SimClock>();
+            clock.acoustic_steps += 1;
+            clock.dt_acoustic = dt;
+            clock.particle_steps += n;
+            clock.fluid_particle_steps += n_fluid;
+        }
+    };
+    // A split run stays where it is: a rank waiting at an exchange must not hold a pool thread
+    // another rank's passes need.
+    if agree.is_none() {
+        on_pool_thread(|| sub_steps(world));
+    } else {
+        sub_steps(world);
     }
     world
         .resource_mut::<StageTimers>()
