@@ -132,31 +132,21 @@ pub(super) fn measure(
     let t0 = app.world().resource::<StageTimers>().clone();
     let start = Instant::now();
     let t_scale = (2.0 * 9.81f64).sqrt();
-    match length {
-        Length::Steps => {
-            for _ in 0..steps {
-                app.update();
-            }
+    // A time-to-solution case runs to its end; a throughput case a number of advection steps.
+    let (end_time, steps) = match length {
+        Length::Steps => (None, steps),
+        Length::FewSteps(n) => (None, steps.min(n)),
+        Length::ToMartinMoyce => (Some(2.55 / t_scale), 0),
+        Length::ToTime(t) => (Some(t), 0),
+    };
+    if let Some(t) = end_time {
+        app.world_mut().resource_mut::<SimClock>().end_time = t;
+        while *app.world().resource::<crate::sim::SimStatus>() == crate::sim::SimStatus::Running {
+            app.update();
         }
-        Length::FewSteps(n) => {
-            for _ in 0..steps.min(n) {
-                app.update();
-            }
-        }
-        Length::ToMartinMoyce => {
-            app.world_mut().resource_mut::<SimClock>().end_time = 2.55 / t_scale;
-            while *app.world().resource::<crate::sim::SimStatus>() == crate::sim::SimStatus::Running
-            {
-                app.update();
-            }
-        }
-        Length::ToTime(t) => {
-            app.world_mut().resource_mut::<SimClock>().end_time = t;
-            while *app.world().resource::<crate::sim::SimStatus>() == crate::sim::SimStatus::Running
-            {
-                app.update();
-            }
-        }
+    }
+    for _ in 0..steps {
+        app.update();
     }
     let wall = start.elapsed().as_secs_f64();
     let surge_front_max_error = match length {

@@ -96,8 +96,8 @@ pub(crate) fn rebin<const D: usize>(st: &mut SphState<D>) {
 
 /// Runs `f` on one of the rayon pool's threads. A stage runs a dozen parallel passes; called
 /// from outside the pool (bevy's executor thread), each pass is handed to the pool and waited
-/// for (a futex wake and wait each), while from a pool thread a pass starts at once: 1.43x on
-/// a 4,583-particle dam break, the same bits (docs/performance.md).
+/// for (a futex wake and wait each), while from a pool thread a pass starts at once. Small
+/// cases gain most; the bits are the same (measured in docs/performance.md).
 fn on_pool_thread<R: Send>(f: impl FnOnce() -> R + Send) -> R {
     if rayon::current_thread_index().is_some() {
         f()
