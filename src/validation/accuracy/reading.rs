@@ -110,9 +110,9 @@ pub fn cost_table(studies: &[Studied]) -> String {
                 Some(r) => {
                     let _ = writeln!(
                         t,
-                        "| {head} | {label} | dx = {}, error {:+.4} | {:.1} | {} |",
+                        "| {head} | {label} | dx = {}, error {} | {:.1} | {} |",
                         r.dx,
-                        signed(r),
+                        error_text(r, st.resolves()),
                         r.wall_s,
                         default.map_or("— (the default does not reach it)".into(), |d| format!("{:.2}", r.wall_s / d))
                     );
