@@ -7,7 +7,7 @@
 use crate::reference::martin_moyce::{relative_errors, surge_front_table};
 use crate::scene::{SceneSpec, load_scene};
 use crate::session::headless_app;
-use crate::sim::{SimClock, StageTimers};
+use crate::sim::{SimClock, StageTimers, WorkCounters};
 use clap::Args;
 use serde::Serialize;
 use std::collections::BTreeMap;
@@ -70,6 +70,9 @@ pub struct Record {
     /// per particle [bytes]; None when it did not grow (memory freed by an earlier, larger case
     /// was reused), so run cases in increasing size to read it.
     pub bytes_per_particle: Option<f64>,
+    /// Pressure-pair evaluations (the momentum and continuity passes, each pair once per pass)
+    /// per particle-step: twice the directed pairs per particle of a sub-step.
+    pub pair_evaluations_per_particle_step: f64,
     /// True when the figures are projected from a smaller run rather than measured.
     pub extrapolated: bool,
 }
@@ -130,6 +133,7 @@ pub(super) fn measure(
     }
     let c0 = app.world().resource::<SimClock>().clone();
     let t0 = app.world().resource::<StageTimers>().clone();
+    let pairs0 = app.world().resource::<WorkCounters>().pressure_pairs;
     let start = Instant::now();
     let t_scale = (2.0 * 9.81f64).sqrt();
     // A time-to-solution case runs to its end; a throughput case a number of advection steps.
@@ -193,6 +197,9 @@ pub(super) fn measure(
             .zip(rss1)
             .filter(|(a, b)| b > a)
             .map(|(a, b)| (b - a) / particles as f64),
+        pair_evaluations_per_particle_step: (world.resource::<WorkCounters>().pressure_pairs - pairs0)
+            as f64
+            / (c1.particle_steps - c0.particle_steps).max(1) as f64,
         extrapolated: false,
     }
 }
@@ -222,6 +229,7 @@ fn extrapolate(name: &str, scene: &SceneSpec, coarse: &Record, coarse_dx: f64) -
         simulated_s: 0.0,
         surge_front_max_error: None,
         bytes_per_particle: coarse.bytes_per_particle,
+        pair_evaluations_per_particle_step: coarse.pair_evaluations_per_particle_step,
         extrapolated: true,
     }
 }

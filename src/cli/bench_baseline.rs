@@ -41,6 +41,7 @@ fn run_case(binary: &Path, name: &str, steps: u64, threads: Option<usize>, json:
         simulated_s: r["simulated_s"].as_f64().unwrap_or(f64::NAN),
         surge_front_max_error: r["surge_front_max_error"].as_f64(),
         bytes_per_particle: r["bytes_per_particle"].as_f64(),
+        pair_evaluations_per_particle_step: r["pair_evaluations_per_particle_step"].as_f64().unwrap_or(f64::NAN),
         extrapolated: false,
     })
 }

@@ -62,7 +62,7 @@ fn readme_block(results: &[CaseResult], takeaways: &[String], date: &str) -> Str
                 // those of L1(ρ).
                 let cut = [m.name.find(", "), m.name.find(" (")].into_iter().flatten().min();
                 let name = &m.name[..cut.unwrap_or(m.name.len())];
-                format!("{name} {:.3} against {}", m.value, studied::small(m.tolerance).trim_end_matches('0').trim_end_matches('.'))
+                format!("{name} {:.3} against {}", m.value, m.tolerance_text())
             })
             .collect();
         failing.push(format!("`{}` ({})", c.id, bad.join("; ")));
