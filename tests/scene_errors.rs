@@ -128,6 +128,14 @@ fn bad_values_name_the_field_and_the_reason() {
             "scheme",
             "Riemann",
         ),
+        (
+            &[
+                r#"scheme={"Classic":{"alpha":0.02}}"#,
+                r#"riemann.reconstruction={"Linear":{"limiter":"VanLeer"}}"#,
+            ],
+            "riemann.reconstruction",
+            "Classic",
+        ),
         (&["end_time=0"], "end_time", "positive"),
         (&["cfl.acoustic=1.5"], "cfl", "above 1"),
         (&["smoothing_ratio=10"], "smoothing_ratio", "outside"),

@@ -38,6 +38,7 @@ fn roe_impedance_is_eq_15() {
         wall_pressure: WallPressure::Clamped,
         pressure_jump: sluice::core::riemann::PressureJump::Total,
         wall_dissipation: None,
+        reconstruction: Default::default(),
     };
     let side = |rho: f32, p: f32| SideState {
         rho,

@@ -1,6 +1,6 @@
 //! Contract: `sluice seed --quick --out DIR` writes DIR/seed.md with every equation of the paper
 //! mapped to code, both cases, snapshots that exist on disk, and a claim table with a row for
-//! each of the four schemes at each resolution, and DIR/seed/claim.csv with the same rows.
+//! each of the five schemes at each resolution, and DIR/seed/claim.csv with the same rows.
 
 use std::path::PathBuf;
 use std::process::Command;
@@ -31,10 +31,10 @@ fn quick_seed_report_is_complete() {
         images += 1;
     }
     assert!(images >= 8, "only {images} snapshots");
-    // Quick plan: 2 resolutions × 2 cases × 4 schemes.
+    // Quick plan: 2 resolutions × 2 cases × 5 schemes.
     let csv = std::fs::read_to_string(dir.join("seed/claim.csv")).unwrap();
-    assert_eq!(csv.lines().count(), 1 + 16, "{csv}");
-    for scheme in ["paper", "limiter", "classic_0.02", "classic_0.1"] {
+    assert_eq!(csv.lines().count(), 1 + 20, "{csv}");
+    for scheme in ["paper", "muscl", "limiter", "classic_0.02", "classic_0.1"] {
         assert_eq!(csv.lines().filter(|l| l.starts_with(&format!("{scheme},"))).count(), 4);
     }
 }

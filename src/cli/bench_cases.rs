@@ -78,6 +78,24 @@ pub(super) fn cases() -> Vec<(&'static str, &'static str, Vec<String>, Length)> 
             Length::FewSteps(2),
         ),
         (
+            // The seed's 2D case at H/dx = 100 with the paper's scheme, and with its states
+            // reconstructed (`riemann.reconstruction`): what the reconstruction costs per
+            // particle-step and per simulated second, as a ratio measured in the same run.
+            "seed_2d_dx0.004",
+            "scenes/dam_break_obstacle_2d.ron",
+            vec!["particle_spacing=0.004".into()],
+            Length::Steps,
+        ),
+        (
+            "seed_2d_muscl_dx0.004",
+            "scenes/dam_break_obstacle_2d.ron",
+            vec![
+                "particle_spacing=0.004".into(),
+                r#"riemann.reconstruction={"Linear":{"limiter":"VanLeer"}}"#.into(),
+            ],
+            Length::Steps,
+        ),
+        (
             // A small case, where a step's fixed costs decide (the window runs cases this size).
             "sphinxsys_dambreak_dx0.015",
             "scenes/dam_break_2d.ron",

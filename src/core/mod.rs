@@ -3,6 +3,7 @@
 
 pub mod correction;
 pub mod decompose;
+pub mod energy_rates;
 pub mod eos;
 pub mod grid;
 pub mod integrate;
@@ -13,6 +14,7 @@ pub mod particles;
 pub mod periodic;
 pub mod phases;
 pub mod rates;
+pub mod reconstruction;
 pub mod record;
 pub mod riemann;
 pub mod roughness;
@@ -22,6 +24,6 @@ pub mod smoothing;
 pub mod summation;
 pub mod turbulence;
 pub mod vector;
-pub mod wide;
 pub mod viscosity;
 pub mod wall_force;
+pub mod wide;

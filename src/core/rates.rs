@@ -1,5 +1,5 @@
-//! Pair loops of the Riemann scheme: momentum and continuity (each once per acoustic sub-step)
-//! and the internal-energy equation (ideal gases only).
+//! Pair loops of the Riemann scheme: momentum and continuity, each once per acoustic sub-step
+//! (the internal-energy equation of ideal gases, which shares them, is in `energy_rates.rs`).
 //!
 //! Each fluid particle gathers over its own list, so the sums are deterministic and independent
 //! of the thread count. A boundary neighbour enters through its mirrored state:
@@ -8,6 +8,7 @@
 use super::grid::{NeighbourList, Pair};
 use super::kernel::Kernel;
 use super::particles::{Kind, Particles};
+use super::reconstruction::{Gradients, OwnStates, PairStates, Reconstructed, gradients_for};
 use super::riemann::{Interface, SideState, WallPressure};
 use super::scheme::Scheme;
 use super::vector::Vect;
@@ -74,10 +75,13 @@ pub fn wall_lift<const D: usize>(scheme: &Scheme<D>, owner: u16, e: Vect<D>, r: 
 /// Solves the pair problem of fluid particle `me` with neighbour `pair` (mirrored if a wall);
 /// returns the interface state, v_i − v*, and V_j.
 #[inline(always)]
-fn solve_pair<const D: usize>(
+#[allow(clippy::too_many_arguments)]
+pub(super) fn solve_pair<const D: usize, S: PairStates<D>>(
     peers: &[Peer<D>],
     normals: &[Vect<D>],
     scheme: &Scheme<D>,
+    states: &S,
+    i: usize,
     me: &Peer<D>,
     pair: &Pair<D>,
     h: f32,
@@ -139,14 +143,19 @@ fn solve_pair<const D: usize>(
     let star = if !wall && other.owner != me.owner {
         scheme.riemann.solve_across_phases(&left, &right, head)
     } else {
-        scheme.pair_scheme.solve(
-            &scheme.riemann.for_pair(wall),
-            &left,
-            &right,
-            pair.r,
-            h,
-            head,
-        )
+        // A reconstructing pass solves its fluid pairs from the midpoint states; rel below keeps
+        // the particles' own normal velocities, so a linear field gives v_i − v* = ½(v_i − v_j).
+        // `S::RECONSTRUCTS` is a constant: the first-order passes compile without the branch.
+        if S::RECONSTRUCTS && !wall {
+            let (l, r) = states.of_pair(i, pair, &left, &right, head);
+            scheme
+                .pair_scheme
+                .solve(&scheme.riemann.for_pair(wall), &l, &r, pair.r, h, head)
+        } else {
+            scheme
+                .pair_scheme
+            .solve(&scheme.riemann.for_pair(wall), &left, &right, pair.r, h, head)
+        }
     };
     // v* = u* e + the mean tangential velocity, so v_i − v* = ½(v_i − v_j) + (½(U_L+U_R) − u*) e.
     let rel = (me.vel - v_j) * 0.5 + pair.unit * (0.5 * (left.u + right.u) - star.u_star);
@@ -155,7 +164,7 @@ fn solve_pair<const D: usize>(
 
 /// Runs `rate(i, me, pairs)` for every fluid particle in parallel into `out` (zero for boundary
 /// particles): the gather loop all pair rates share. Returns the number of pair evaluations.
-fn gather<const D: usize, T: Send + Sync + Copy>(
+pub(super) fn gather<const D: usize, T: Send + Sync + Copy>(
     out: &mut [T],
     peers: &[Peer<D>],
     list: &NeighbourList<D>,
@@ -166,7 +175,11 @@ fn gather<const D: usize, T: Send + Sync + Copy>(
     out.par_chunks_mut(TASK).enumerate().for_each(|(c, chunk)| {
         // The loop compiled twice, the second with AVX2 and FMA, taken where the CPU has them
         // (src/core/wide.rs): the same operations, the same bits.
-        super::wide::run(|| {
+        // Inlined by order, not by the compiler's estimate: left to it, the loops of one build
+        // were inlined whole into the AVX2 form and those of the next (more code beside them) were
+        // not and ran in the baseline form, 10 % slower (docs/decisions.md).
+        super::wide::run(#[inline(always)]
+        || {
             for (k, o) in chunk.iter_mut().enumerate() {
                 let i = c * TASK + k;
                 let me = &peers[i];
@@ -209,19 +222,19 @@ impl<'p> GradH<'p> {
 
     /// The pair's smoothing length for the Riemann solver's h-scaled terms: the mean.
     #[inline(always)]
-    fn pair_h<const D: usize>(&self, i: usize, pair: &Pair<D>) -> f32 {
+    pub(super) fn pair_h<const D: usize>(&self, i: usize, pair: &Pair<D>) -> f32 {
         0.5 * (self.h[i] + self.h[pair.j as usize])
     }
 
     /// The kernel slope of the pair's other side at its own h_j (pair.dw is i's, at h_i).
     #[inline(always)]
-    fn other_slope<const D: usize>(&self, pair: &Pair<D>) -> f32 {
+    pub(super) fn other_slope<const D: usize>(&self, pair: &Pair<D>) -> f32 {
         -self.kernels[pair.j as usize].derivative(pair.r)
     }
 
     /// w_ij with dv_i/dt = −Σ_j p* w_ij e_ij; `dw_j` is [`Self::other_slope`].
     #[inline(always)]
-    fn momentum_weight<const D: usize>(
+    pub(super) fn momentum_weight<const D: usize>(
         &self,
         i: usize,
         me: &Peer<D>,
@@ -262,13 +275,27 @@ pub fn momentum_rates<const D: usize>(
         normals: &parts.normal,
         scheme,
     };
-    gather(
-        &mut parts.acc,
-        &pass.peers,
-        list,
-        Vect::ZERO,
-        |i, me, pairs| pass.acceleration(i, me, pairs, |_| 1.0, |star| star.p_star),
-    )
+    // The pair states are a type, chosen once per pass: the first-order loops carry nothing of
+    // the reconstruction (a run-time choice per pair made them 18 % slower).
+    if let Some(g) = gradients_for(&pass.peers, list, scheme) {
+        return momentum_reconstructed(&pass, &mut parts.acc, list, &g);
+    }
+    gather(&mut parts.acc, &pass.peers, list, Vect::ZERO, #[inline(always)] |i, me, pairs| {
+        pass.acceleration(&OwnStates, i, me, pairs, |_| 1.0, |star| star.p_star)
+    })
+}
+
+#[inline(never)]
+fn momentum_reconstructed<const D: usize>(
+    pass: &PressureForce<D>,
+    acc: &mut [Vect<D>],
+    list: &NeighbourList<D>,
+    gradients: &[Gradients<D>],
+) -> u64 {
+    let states = Reconstructed::new(gradients, pass.scheme);
+    gather(acc, &pass.peers, list, Vect::ZERO, #[inline(always)] |i, me, pairs| {
+        pass.acceleration(&states, i, me, pairs, |_| 1.0, |star| star.p_star)
+    })
 }
 
 /// What the pressure term of the momentum equation reads, gathered once per pass.
@@ -285,8 +312,9 @@ impl<const D: usize> PressureForce<'_, D> {
     /// (p* itself but for a wall load's parts, [`LoadPart`]). A weight of exactly 1 leaves the
     /// sum bit-for-bit as it is without one.
     #[inline(always)]
-    pub(super) fn acceleration(
+    pub(super) fn acceleration<S: PairStates<D>>(
         &self,
+        states: &S,
         i: usize,
         me: &Peer<D>,
         pairs: &[Pair<D>],
@@ -303,7 +331,7 @@ impl<const D: usize> PressureForce<'_, D> {
                     continue;
                 }
                 let (star, _, _) =
-                    solve_pair(peers, self.normals, scheme, me, pair, g.pair_h(i, pair));
+                    solve_pair(peers, self.normals, scheme, states, i, me, pair, g.pair_h(i, pair));
                 let w =
                     g.momentum_weight(i, me, &peers[pair.j as usize], pair, g.other_slope(pair));
                 force += pair.unit * (w * pressure(&star) * k);
@@ -316,7 +344,7 @@ impl<const D: usize> PressureForce<'_, D> {
             if k == 0.0 {
                 continue;
             }
-            let (star, _, vol_j) = solve_pair(peers, self.normals, scheme, me, pair, h);
+            let (star, _, vol_j) = solve_pair(peers, self.normals, scheme, states, i, me, pair, h);
             force += pair.unit * (pair.dw * vol_j * pressure(&star) * k);
         }
         force * (-2.0 * scale / me.rho)
@@ -331,6 +359,31 @@ pub fn continuity_rates<const D: usize>(
     scheme: &Scheme<D>,
 ) -> u64 {
     let peers = peers(parts);
+    match gradients_for(&peers, list, scheme) {
+        None => continuity_with(parts, list, scheme, &peers, &OwnStates),
+        Some(g) => continuity_reconstructed(parts, list, scheme, &peers, &g),
+    }
+}
+
+#[inline(never)]
+fn continuity_reconstructed<const D: usize>(
+    parts: &mut Particles<D>,
+    list: &NeighbourList<D>,
+    scheme: &Scheme<D>,
+    peers: &[Peer<D>],
+    gradients: &[Gradients<D>],
+) -> u64 {
+    continuity_with(parts, list, scheme, peers, &Reconstructed::new(gradients, scheme))
+}
+
+#[inline(always)]
+fn continuity_with<const D: usize, S: PairStates<D>>(
+    parts: &mut Particles<D>,
+    list: &NeighbourList<D>,
+    scheme: &Scheme<D>,
+    peers: &[Peer<D>],
+    states: &S,
+) -> u64 {
     let Particles {
         drho,
         correction,
@@ -341,85 +394,22 @@ pub fn continuity_rates<const D: usize>(
     } = parts;
     let grad_h = GradH::of(hs, omega, scheme);
     let h = scheme.kernel.h;
-    gather(drho, &peers, list, 0.0, |i, me, pairs| {
+    gather(drho, peers, list, 0.0, #[inline(always)] |i, me, pairs| {
         let b = correction[i];
         let mut div = 0.0;
         if let Some(g) = &grad_h {
             for pair in pairs {
-                let (_, rel, _) = solve_pair(&peers, normals, scheme, me, pair, g.pair_h(i, pair));
+                let (_, rel, _) =
+                    solve_pair(peers, normals, scheme, states, i, me, pair, g.pair_h(i, pair));
                 let w = g.continuity_weight(i, me, &peers[pair.j as usize]);
                 div += w * pair.dw * rel.dot(b.mul_vec(pair.unit));
             }
             return div;
         }
         for pair in pairs {
-            let (_, rel, vol_j) = solve_pair(&peers, normals, scheme, me, pair, h);
+            let (_, rel, vol_j) = solve_pair(peers, normals, scheme, states, i, me, pair, h);
             div += vol_j * pair.dw * rel.dot(b.mul_vec(pair.unit));
         }
         2.0 * me.rho * div
-    })
-}
-
-/// de/dt = (2/ρ_i) Σ_j V_j p* (v̄_i − v*)·∇_i W_ij: the work of the same interface states the
-/// momentum equation uses (the grad-h weights of [`GradH`] under an adaptive smoothing length),
-/// so that Σ m (½v² + e) is conserved. v̄_i = v_i + ½ dt (dv_i/dt) is the sub-step's mean
-/// velocity: the kick changes ½ m v² by exactly m v̄·a dt, so with v̄ here the internal energy
-/// takes what the kinetic energy gives, including the O(a² dt²) part that the start-of-step
-/// velocity leaves out (Caramana et al. 1998, J. Comput. Phys. 146, 227, "compatible" energy).
-/// With v_i instead, the shock tubes gain energy as heat behind the shock (docs/decisions.md).
-/// Must run after every acceleration of the sub-step is known and before the kick.
-pub fn energy_rates<const D: usize>(
-    parts: &mut Particles<D>,
-    list: &NeighbourList<D>,
-    scheme: &Scheme<D>,
-    dt: f32,
-) -> u64 {
-    let peers = peers(parts);
-    let grad_h = GradH::of(&parts.h, &parts.omega, scheme);
-    let Particles {
-        energy_rate: de,
-        normal: normals,
-        acc,
-        acc_prior,
-        energy,
-        ..
-    } = parts;
-    let h = scheme.kernel.h;
-    let scale = scheme.gradient_scale;
-    let alpha_u = scheme.conductivity;
-    // Price (2008) eq. 28: de_i += −Σ_j m_j α_u v_u (e_i − e_j) ½(dw_i + dw_j) / ρ̄, with
-    // v_u = √(|p_i − p_j|/ρ̄); antisymmetric in i, j, so it moves energy without creating any.
-    // Fluid pairs only: a wall is adiabatic.
-    let conduction = |i: usize, me: &Peer<D>, pair: &Pair<D>, dw_mean: f32| -> f32 {
-        let other = &peers[pair.j as usize];
-        if alpha_u == 0.0 || other.is_wall() {
-            return 0.0;
-        }
-        let rho_mean = 0.5 * (me.rho + other.rho);
-        let v_u = ((me.p - other.p).abs() / rho_mean).sqrt();
-        let m_j = other.vol * other.rho;
-        -m_j * alpha_u * v_u * (energy[i] - energy[pair.j as usize]) * dw_mean / rho_mean
-    };
-    gather(de, &peers, list, 0.0, |i, me, pairs| {
-        let half_kick = (acc[i] + acc_prior[i]) * (0.5 * dt);
-        let mut sum = 0.0;
-        if let Some(g) = &grad_h {
-            for pair in pairs {
-                let (star, rel, _) =
-                    solve_pair(&peers, normals, scheme, me, pair, g.pair_h(i, pair));
-                let dw_j = g.other_slope(pair);
-                let w = g.momentum_weight(i, me, &peers[pair.j as usize], pair, dw_j);
-                sum += scale * w * star.p_star * (rel + half_kick).dot(pair.unit);
-                sum += conduction(i, me, pair, 0.5 * (pair.dw + dw_j));
-            }
-            return sum;
-        }
-        let mut heat = 0.0;
-        for pair in pairs {
-            let (star, rel, vol_j) = solve_pair(&peers, normals, scheme, me, pair, h);
-            sum += vol_j * star.p_star * pair.dw * (rel + half_kick).dot(pair.unit);
-            heat += conduction(i, me, pair, pair.dw);
-        }
-        2.0 * scale / me.rho * sum + heat
     })
 }

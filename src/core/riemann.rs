@@ -6,6 +6,7 @@
 //! Z is the acoustic impedance; Z̃ the dissipation impedance, equal to Z (full) or, with the
 //! limiter, ρ̄·min(η·max(U_L − U_R, 0), c̄), which vanishes for separating pairs.
 
+use super::reconstruction::Reconstruction;
 use serde::{Deserialize, Serialize};
 
 /// How the acoustic impedance Z of a pair is averaged.
@@ -83,6 +84,9 @@ pub struct RiemannOptions {
     /// takes the same for both. `Full` at the walls alone cuts SPHERIC's put-backs tenfold but
     /// lowers the fluid's pressure at the face, where the probes read it (docs/decisions.md).
     pub wall_dissipation: Option<Dissipation>,
+    /// Where a fluid pair's states are taken: the particles' own (`None`, the default and the
+    /// seed paper's) or reconstructed to the pair's midpoint (src/core/reconstruction/).
+    pub reconstruction: Reconstruction,
 }
 
 /// How a pair's interface state is formed.
@@ -234,6 +238,7 @@ pub(crate) mod tests {
                     wall_pressure: WallPressure::Clamped,
                     pressure_jump: PressureJump::Total,
                     wall_dissipation: None,
+                    reconstruction: Default::default(),
                 });
             }
         }

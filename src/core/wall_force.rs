@@ -3,6 +3,7 @@
 use super::grid::NeighbourList;
 use super::particles::Particles;
 use super::rates::{GradH, PressureForce, peers};
+use super::reconstruction::OwnStates;
 use super::riemann::Interface;
 use super::scheme::Scheme;
 use super::vector::Vect;
@@ -57,7 +58,8 @@ pub fn pressure_forces_of_walls<const D: usize>(
                 LoadPart::OwnPressure => me.p,
                 LoadPart::Moment => 1.0,
             };
-            let a = pass.acceleration(i, me, list.of(i), wall_weight, pressure);
+            // Only wall pairs are summed here, and wall pairs are never reconstructed.
+            let a = pass.acceleration(&OwnStates, i, me, list.of(i), wall_weight, pressure);
             (i, a * parts.mass[i])
         })
         .collect()

@@ -6,7 +6,7 @@ use super::state::*;
 use crate::core::correction::update_correction;
 use crate::core::integrate::{add_body_force, update_pressure};
 use crate::core::particles::Kind;
-use crate::core::rates::energy_rates;
+use crate::core::energy_rates::energy_rates;
 use crate::core::smoothing::solve_smoothing_lengths;
 use crate::core::summation::reinitialise_density;
 use crate::core::turbulence::update_eddy_viscosity;
@@ -176,7 +176,7 @@ impl<const D: usize> Plugin for AdaptiveSmoothingLengthPlugin<D> {
 impl<const D: usize> Plugin for EnergyEquationPlugin<D> {
     fn build(&self, app: &mut App) {
         // After every force of the sub-step is known, before the kick: the energy rate uses the
-        // sub-step's mean velocity (src/core/rates.rs `energy_rates`).
+        // sub-step's mean velocity (src/core/energy_rates.rs).
         app.add_systems(
             AcousticSchedule,
             energy_equation::<D>

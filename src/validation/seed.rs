@@ -132,7 +132,13 @@ fn plan(quick: bool) -> Plan {
 
 /// Runs the comparison and writes `out/seed.md` with `out/seed/` (snapshots, claim.csv).
 /// Run directories go to `work`.
-pub fn write_seed_report(root: &Path, out: &Path, work: &Path, quick: bool) -> Result<(), String> {
+pub fn write_seed_report(
+    root: &Path,
+    out: &Path,
+    work: &Path,
+    quick: bool,
+    only: &[String],
+) -> Result<(), String> {
     let started = Instant::now();
     let fig_dir = out.join("seed");
     std::fs::create_dir_all(&fig_dir).map_err(|e| format!("{}: {e}", fig_dir.display()))?;
@@ -142,8 +148,8 @@ pub fn write_seed_report(root: &Path, out: &Path, work: &Path, quick: bool) -> R
     for (file, spacings, until, snap_dx, times) in plan(quick).cases {
         let mut shots = vec![];
         for &dx in &spacings {
-            for v in &VARIANTS {
-                let snap = dx == snap_dx && (v.key == "paper" || v.key == "classic_0.02");
+            for v in VARIANTS.iter().filter(|v| only.is_empty() || only.iter().any(|k| k == v.key)) {
+                let snap = dx == snap_dx && matches!(v.key, "paper" | "muscl" | "classic_0.02");
                 let dir = work.join(format!("{}_{}_dx{dx}", file.trim_end_matches(".ron"), v.key));
                 if snap {
                     let _ = std::fs::remove_dir_all(&dir);

@@ -136,7 +136,7 @@ pub(super) fn report_markdown(
             .iter()
             .find(|r| r.scheme == "classic_0.02" && r.dim == snap_dim && Some(r.h_over_dx) == snap_hdx && r.status != "finished")
             .map(|r| format!("— (stopped by its guard at t = {:.3} s, T = {:.2}: {})", r.end_time_s, r.end_time_s * t_scale, guard_gist(&r.status)));
-        s.push_str("| t [s] (T) | field | view | paper's scheme | classic WCSPH, α = 0.02 |\n|---|---|---|---|---|\n");
+        s.push_str("| t [s] (T) | field | view | paper's scheme | paper's, reconstructed states | classic WCSPH, α = 0.02 |\n|---|---|---|---|---|---|\n");
         for (t, field, view) in keys {
             let find = |scheme: &str| {
                 shots
@@ -146,7 +146,7 @@ pub(super) fn report_markdown(
                     .unwrap_or_else(|| if scheme == "classic_0.02" { classic_stop.clone().unwrap_or_else(|| "—".into()) } else { "—".into() })
             };
             let tt: f64 = t.parse().unwrap_or(f64::NAN);
-            let _ = writeln!(s, "| {t} ({:.2}) | {field} | {view} | {} | {} |", tt * t_scale, find("paper"), find("classic_0.02"));
+            let _ = writeln!(s, "| {t} ({:.2}) | {field} | {view} | {} | {} | {} |", tt * t_scale, find("paper"), find("muscl"), find("classic_0.02"));
         }
         s.push('\n');
         droplet_section(&mut s, file, drops, classic_stop.is_some());
@@ -163,7 +163,7 @@ pub(super) fn report_markdown(
     s.push_str("\n### Reading (computed from the table)\n\nRatios of the paper's scheme to each classic run at the same case and resolution (below 1: the paper's scheme is smoother; the bar for \"clearly smoother\" is 0.6).\n\n| case | H/dx | vs | p roughness | v roughness | face noise |\n|---|---|---|---|---|---|\n");
     let mut verdicts = vec![];
     for r in rows.iter().filter(|r| r.scheme == "paper") {
-        for other in ["classic_0.02", "classic_0.1", "limiter"] {
+        for other in ["classic_0.02", "classic_0.1", "limiter", "muscl"] {
             if let Some(o) = rows.iter().find(|o| o.scheme == other && o.dim == r.dim && o.h_over_dx == r.h_over_dx) {
                 let ratio = |a: f64, b: f64| a / b;
                 let (p, v, f) = (
@@ -216,24 +216,38 @@ fn droplet_section(s: &mut String, file: &str, drops: &[DropletRow], classic_sto
     use std::fmt::Write as _;
     let t_scale = (G / H).sqrt();
     let of = |scheme: &str| -> Vec<&DropletRow> { drops.iter().filter(|d| d.file == file && d.scheme == scheme).collect() };
-    let (paper, classic) = (of("paper"), of("classic_0.02"));
-    if paper.is_empty() {
+    let (paper, muscl, classic) = (of("paper"), of("muscl"), of("classic_0.02"));
+    // The rows are the times asked for, whichever schemes ran (a `--schemes` run may lack some).
+    let mut times: Vec<f64> = [&paper, &muscl, &classic].iter().flat_map(|v| v.iter().map(|d| d.asked)).collect();
+    times.sort_by(f64::total_cmp);
+    times.dedup();
+    if times.is_empty() {
         return;
     }
     let _ = write!(
         s,
-        "**Droplets.** Clusters of fluid particles apart from the main body of water (particles within {} dx of each other are one cluster; the largest is the body): all of them, those of at least {} particles in brackets, and the particles they hold.\n\n| t [s] (T) | paper's scheme | classic WCSPH, α = 0.02 |\n|---|---|---|\n",
+        "**Droplets.** Clusters of fluid particles apart from the main body of water (particles within {} dx of each other are one cluster; the largest is the body): all of them, those of at least {} particles in brackets, and the particles they hold.\n\n| t [s] (T) | paper's scheme | paper's, reconstructed states | classic WCSPH, α = 0.02 |\n|---|---|---|---|\n",
         super::droplets::LINK_SPACINGS,
         super::droplets::SIZEABLE
     );
-    let cell = |d: Option<&&DropletRow>| match d {
+    let cell = |rows: &[&DropletRow], t: f64, stopped: bool| match rows.iter().find(|d| d.asked == t) {
         Some(d) => format!("{} ({}), {} particles", d.droplets.clusters, d.droplets.sizeable, d.droplets.particles),
-        None if classic_stopped => "— (stopped)".into(),
+        None if stopped => "— (stopped)".into(),
         None => "—".into(),
     };
-    for p in &paper {
-        let c = classic.iter().find(|c| c.asked == p.asked);
-        let _ = writeln!(s, "| {:.3} ({:.2}) | {} | {} |", p.asked, p.asked * t_scale, cell(Some(p)), cell(c));
+    for &t in &times {
+        let _ = writeln!(
+            s,
+            "| {t:.3} ({:.2}) | {} | {} | {} |",
+            t * t_scale,
+            cell(&paper, t, false),
+            cell(&muscl, t, false),
+            cell(&classic, t, classic_stopped)
+        );
+    }
+    if paper.is_empty() {
+        s.push('\n');
+        return;
     }
     // In words: where both ran, which sheds more; and the paper's own count at its times.
     let both: Vec<(&DropletRow, &DropletRow)> = paper

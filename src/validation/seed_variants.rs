@@ -17,11 +17,16 @@ pub struct Variant {
 pub const CLASSIC_FILTER: &str =
     r#"effects=["Gravity","Viscosity","KernelCorrection","DensityReinitialisation"]"#;
 
-pub const VARIANTS: [Variant; 4] = [
+pub const VARIANTS: [Variant; 5] = [
     Variant {
         key: "paper",
         label: "paper: Riemann, full dissipation, C_RL (eqs. 11-15)",
         overrides: &[],
+    },
+    Variant {
+        key: "muscl",
+        label: "the paper's, states reconstructed to the pair's midpoint (van Leer)",
+        overrides: &[r#"riemann.reconstruction={"Linear":{"limiter":"VanLeer"}}"#],
     },
     Variant {
         key: "limiter",

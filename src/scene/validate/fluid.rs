@@ -155,6 +155,14 @@ pub(super) fn check(s: &SceneSpec) -> Check {
             ));
         }
     }
+    if matches!(s.scheme, crate::core::riemann::PairScheme::Classic { .. })
+        && s.riemann.reconstruction != crate::core::reconstruction::Reconstruction::None
+    {
+        return Err(FieldError::new(
+            "riemann.reconstruction",
+            "reconstructs the Riemann states, and the Classic scheme solves no Riemann problem: name `scheme: Riemann` or drop it",
+        ));
+    }
     if let crate::core::riemann::PairScheme::Classic { alpha } = s.scheme
         && !(alpha.is_finite() && alpha >= 0.0)
     {

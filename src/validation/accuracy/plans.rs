@@ -28,8 +28,8 @@ pub struct StudyPlan {
     pub about: &'static str,
 }
 
-/// The three pair schemes: the limiter (every shipped dam break's), the paper's full
-/// dissipation with its impedance C_RL, and classic WCSPH.
+/// The pair schemes: the limiter (every shipped dam break's), the paper's full dissipation with
+/// its impedance C_RL, classic WCSPH, and the paper's with reconstructed states.
 const SCHEMES: Axis = Axis {
     key: "with",
     values: &[
@@ -42,6 +42,10 @@ const SCHEMES: Axis = Axis {
             "Paper",
         ),
         (r#"scheme={"Classic":{"alpha":0.02}}"#, "Classic α=0.02"),
+        (
+            r#"scheme="Riemann"&riemann.dissipation="Full"&riemann.impedance="Roe"&riemann.reconstruction={"Linear":{"limiter":"VanLeer"}}"#,
+            "Paper+MUSCL",
+        ),
     ],
 };
 
@@ -50,6 +54,7 @@ pub const LABELS: &[(&str, &str)] = &[
     ("Limiter", "Riemann pairs with Zhang, Hu & Adams's (2017) low-dissipation limiter (η = 3), the default of every scene but the seed's"),
     ("Paper", "Riemann pairs with full dissipation and the impedance C_RL: the seed paper's eqs. (13)–(15); the case's walls and effects otherwise"),
     ("Classic α=0.02", "classic WCSPH: mean interface states and Monaghan's artificial viscosity α = 0.02"),
+    ("Paper+MUSCL", "the paper's scheme with each fluid pair's states reconstructed to its midpoint from limited, kernel-corrected gradients (van Leer; `riemann.reconstruction`, src/core/reconstruction/)"),
     ("±KC", "with or without kernel gradient correction in the continuity equation"),
     ("adaptive h / fixed h", "Sod's smoothing length solved from the density, or fixed at 2 dx₀ with density summation"),
     ("CFL 0.3", "half the default acoustic Courant number 0.6"),
@@ -190,7 +195,10 @@ impl StudyPlan {
     pub fn label(&self, run: &Run) -> String {
         let mut parts = vec![];
         for a in self.axes {
-            match (0..a.values.len()).find(|&k| a.assignments(k).iter().all(|s| run.settings.contains(s))) {
+            // The most specific value whose settings the run holds: "Paper+MUSCL" holds all of
+            // "Paper"'s and one more.
+            let holds = |k: &usize| a.assignments(*k).iter().all(|s| run.settings.contains(s));
+            match (0..a.values.len()).filter(holds).max_by_key(|&k| (a.assignments(k).len(), std::cmp::Reverse(k))) {
                 Some(k) => parts.push(a.values[k].1),
                 None => return run.series_key(),
             }
@@ -234,7 +242,7 @@ mod tests {
     fn labels_map_runs_and_defaults_are_first() {
         let plan = &STUDIES[0];
         let points = crate::validation::study::cross_product(&plan.varies(false)).unwrap();
-        assert_eq!(points.len(), 3 * 3 * 2);
+        assert_eq!(points.len(), 3 * 4 * 2);
         let run = |settings: Vec<String>| Run {
             settings,
             error: 0.0,
@@ -250,6 +258,9 @@ mod tests {
         assert_eq!(plan.label(&run(points[0].clone())), "Limiter +KC");
         assert_eq!(plan.label(&run(points[3].clone())), "Paper −KC");
         assert_eq!(plan.label(&run(points[5].clone())), "Classic α=0.02 −KC");
+        // A run holding all of another value's settings and more is labelled as the more
+        // specific one (the first match would say "Paper −KC").
+        assert_eq!(plan.label(&run(points[7].clone())), "Paper+MUSCL −KC");
         assert_eq!(plan.default_label(), "Limiter +KC");
         assert_eq!(plan.with_label("Paper"), "Paper +KC");
     }
