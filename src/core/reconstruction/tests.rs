@@ -20,10 +20,11 @@
 
 use super::*;
 use crate::core::eos::{Eos, EquationOfState};
-use crate::core::grid::{NeighbourList, build_neighbours, sort_by_cell};
+use crate::core::grid::{NeighbourList, Pair, build_neighbours, sort_by_cell};
 use crate::core::kernel::{Kernel, KernelKind};
 use crate::core::particles::{Kind, Particles};
-use crate::core::rates::{peers, solve_pair};
+use crate::core::rates::{Peer, peers, solve_pair};
+use crate::core::riemann::Interface;
 use crate::core::riemann::{Dissipation, Impedance};
 
 const DX: f32 = 0.01;
@@ -42,6 +43,14 @@ struct Cloud {
     parts: Particles<2>,
     list: NeighbourList<2>,
     scheme: Scheme<2>,
+}
+
+impl Cloud {
+    /// The interface state of the pair (i, `pair.j`) as the pair passes solve it.
+    fn solve(&self, peers: &[Peer<2>], states: &Reconstructed<2>, i: usize, pair: &Pair<2>) -> Interface {
+        let h = self.scheme.kernel.h;
+        solve_pair(peers, &self.parts.normal, &self.scheme, states, i, &peers[i], pair, h).0
+    }
 }
 
 /// A lattice jittered by ±`jitter` dx with p(x), ρ(x), v(x) from `field`, sorted and listed.
@@ -249,16 +258,7 @@ fn water_at_rest_stays_at_rest() {
     let bound = 8.0 * f32::EPSILON * p_max / (2.0 * 1000.0 * 20.0);
     for i in 0..c.parts.len() {
         for pair in c.list.of(i) {
-            let (star, _, _) = solve_pair(
-                &peers,
-                &c.parts.normal,
-                &c.scheme,
-                &states,
-                i,
-                &peers[i],
-                pair,
-                c.scheme.kernel.h,
-            );
+            let star = c.solve(&peers, &states, i, pair);
             assert!(
                 star.u_star.abs() <= bound,
                 "pair {i}–{}: u* = {} (bound {bound})",
@@ -295,20 +295,7 @@ fn the_pair_solution_is_symmetric_to_the_bit() {
                 let grads =
                     gradients_for(&peers, &c.list, &c.scheme).expect("the scheme reconstructs");
                 let states = Reconstructed::new(&grads, &c.scheme);
-                let h = c.scheme.kernel.h;
-                let solve = |i: usize, pair: &crate::core::grid::Pair<2>| {
-                    solve_pair(
-                        &peers,
-                        &c.parts.normal,
-                        &c.scheme,
-                        &states,
-                        i,
-                        &peers[i],
-                        pair,
-                        h,
-                    )
-                    .0
-                };
+                let solve = |i: usize, pair: &Pair<2>| c.solve(&peers, &states, i, pair);
                 let mut pairs = 0;
                 for i in 0..c.parts.len() {
                     for ij in c.list.of(i) {
