@@ -11,6 +11,8 @@ pub mod cli;
 pub mod core;
 pub mod draw;
 pub mod geometry;
+#[cfg(feature = "gpu")]
+pub mod gpu;
 #[cfg(feature = "gui")]
 pub mod gui;
 pub mod output;

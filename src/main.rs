@@ -45,6 +45,7 @@ fn main() {
                 overrides: vec![],
                 format: None,
                 threads: None,
+                device: None,
                 force: false,
                 quiet: false,
             };

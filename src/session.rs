@@ -32,6 +32,14 @@ pub trait Simulation: Send + Sync + 'static {
     fn write_checkpoint(&self, world: &mut World, dir: &Path) -> std::io::Result<()>;
     /// Puts a decoded checkpoint into the app.
     fn restore(&self, ck: Checkpoint, world: &mut World) -> Result<(), String>;
+    /// Puts the run's stages on the GPU (src/gpu/), or says in one line why it cannot.
+    fn attach_gpu(&self, world: &mut World) -> Result<(), String>;
+    /// What runs the simulation (the CPU, or the GPU and its adapter).
+    fn device_report(&self, world: &World) -> crate::sim::device::DeviceReport;
+    /// A run on a device: the host copy brought up to date (nothing on the CPU).
+    fn sync_to_host(&self, world: &mut World);
+    /// Wall seconds a run on a device has spent moving state to and from it (0 on the CPU).
+    fn transfer_seconds(&self, world: &World) -> f64;
     /// Frames written at the scene's output interval into `dir`.
     fn add_export(&self, app: &mut App, dir: &Path, format: FrameFormat);
     fn summary(&self, world: &World, wall_time_s: f64) -> Summary;
@@ -76,6 +84,29 @@ impl<const D: usize> Simulation for Core<D> {
     }
     fn write_checkpoint(&self, world: &mut World, dir: &Path) -> std::io::Result<()> {
         checkpoint::write::<D>(world, dir)
+    }
+    fn device_report(&self, world: &World) -> crate::sim::device::DeviceReport {
+        crate::sim::device::report::<D>(world)
+    }
+    fn sync_to_host(&self, world: &mut World) {
+        crate::sim::host_copy::sync_to_host::<D>(world)
+    }
+    fn transfer_seconds(&self, world: &World) -> f64 {
+        world
+            .get_resource::<crate::sim::device::OnDevice<D>>()
+            .map_or(0.0, |d| d.stages.transfers().1)
+    }
+    fn attach_gpu(&self, world: &mut World) -> Result<(), String> {
+        #[cfg(feature = "gpu")]
+        {
+            let scene = world.resource::<crate::sim::ActiveScene>().0.clone();
+            crate::gpu::attach::<D>(world, &scene)
+        }
+        #[cfg(not(feature = "gpu"))]
+        {
+            let _ = world;
+            Err("this build has no GPU solver (build it with `--features gpu`)".into())
+        }
     }
     fn restore(&self, ck: Checkpoint, world: &mut World) -> Result<(), String> {
         ck.restore::<D>(world)
@@ -168,6 +199,18 @@ pub fn headless_app_across(
     threads: Option<usize>,
     ranks: Option<crate::parallel::Ranks>,
 ) -> App {
+    headless_app_on(scene, threads, ranks, crate::sim::device::DeviceKind::Cpu)
+}
+
+/// [`headless_app_across`] with its stages on `device`; where the GPU was asked for and cannot
+/// run the scene, the app holds a [`crate::sim::device::DeviceFallback`] saying why (and runs
+/// on the CPU: the caller decides whether that is an error).
+pub fn headless_app_on(
+    scene: SceneSpec,
+    threads: Option<usize>,
+    ranks: Option<crate::parallel::Ranks>,
+    device: crate::sim::device::DeviceKind,
+) -> App {
     let n = crate::sim::app::thread_budget(threads);
     let mut app = App::new();
     app.add_plugins(MinimalPlugins.set(TaskPoolPlugin {
@@ -179,6 +222,7 @@ pub fn headless_app_across(
         app.insert_resource(r);
     }
     app.add_plugins(SphPlugin { scene });
+    put_on_device(&mut app, device);
     // A split run's systems run in order on this thread: a rank waiting at an exchange must
     // not hold a task-pool thread that another rank's system (in-process ranks) needs, and
     // collective calls never run side by side.
@@ -186,4 +230,29 @@ pub fn headless_app_across(
         crate::sim::app::run_schedules_on_this_thread(&mut app);
     }
     app
+}
+
+/// The GPU adapter this machine offers: its name and whether it is a software one; why not
+/// where there is none (or the build has no GPU solver).
+pub fn gpu_adapter() -> Result<(String, bool), String> {
+    #[cfg(feature = "gpu")]
+    {
+        crate::gpu::adapter().map(|a| (a.name, a.software))
+    }
+    #[cfg(not(feature = "gpu"))]
+    {
+        Err("this build has no GPU solver (build it with `--features gpu`)".into())
+    }
+}
+
+/// Puts `app`'s run on `device`. Where the GPU cannot take it the run stays on the CPU and the
+/// app holds a [`crate::sim::device::DeviceFallback`] with the reason (a headless `--device gpu`
+/// run stops with it; the window shows it and goes on).
+pub fn put_on_device(app: &mut App, device: crate::sim::device::DeviceKind) {
+    if device != crate::sim::device::DeviceKind::Gpu {
+        return;
+    }
+    if let Err(why) = sim(app.world()).attach_gpu(app.world_mut()) {
+        app.insert_resource(crate::sim::device::DeviceFallback(why));
+    }
 }

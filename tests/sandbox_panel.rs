@@ -12,7 +12,10 @@
 //! - the inspector's particle is read through its entity (`ParticleState`), current after every
 //!   step and the same as the core's arrays;
 //! - through `SandboxPlugin` (messages in, frames out) the same commands reach the simulation
-//!   thread, and editing the scene file reloads it or reports the parse error with its line.
+//!   thread, and editing the scene file reloads it or reports the parse error with its line;
+//! - the panel names the device that runs the simulation, and in one line why not the GPU
+//!   (`--device cpu`; no GPU solver in the build; only a software adapter); its switch moves the
+//!   run to the other device with the state carried bitwise, or says why it cannot.
 
 mod common;
 use bevy::prelude::*;
@@ -307,6 +310,7 @@ fn the_plugin_forwards_messages_and_reloads_the_edited_file() {
         threads: Some(1),
         thread_setup: None,
         pool: None,
+        device: None,
     });
     app.update();
     app.world_mut()
@@ -347,4 +351,42 @@ fn the_plugin_forwards_messages_and_reloads_the_edited_file() {
         f.scene.fluid.viscosity == 0.003
     });
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The panel names the device that runs the simulation, and why not the GPU where it does not:
+/// `--device cpu` says so; the automatic choice here takes the CPU (a build without the GPU
+/// solver, or a machine whose only adapter is a software one) with its reason in one line, and
+/// would take the GPU only on a hardware adapter.
+#[test]
+fn the_panel_says_which_device_runs_the_simulation() {
+    use sluice::sim::device::DeviceKind;
+    let mut forced = SimHost::with_device(coarse(), None, Some(2), Some(DeviceKind::Cpu));
+    assert_eq!(forced.frame().device, "CPU (--device cpu)");
+    let line = host().frame().device;
+    println!("device line: {line}");
+    assert!(!line.contains('\n'), "one line: {line}");
+    let software = ["llvmpipe", "lavapipe", "SwiftShader", "WARP"];
+    assert!(
+        line.starts_with("CPU (") || (line.starts_with("GPU: ") && !software.iter().any(|s| line.contains(s))),
+        "{line}"
+    );
+    // The panel's switch: the run moves to the asked device with its state (the same hash, the
+    // same time); asked for the GPU where it cannot go, it stays on the CPU and says why.
+    let mut h = host();
+    h.apply(SandboxCommand::Pause);
+    h.apply(SandboxCommand::Step);
+    let (before, t) = (hash(&h), h.time());
+    h.apply(SandboxCommand::SetDevice(DeviceKind::Cpu));
+    assert_eq!((hash(&h), h.time()), (before, t), "the state carried to the CPU");
+    assert_eq!(h.frame().device, "CPU (--device cpu)");
+    h.apply(SandboxCommand::SetDevice(DeviceKind::Gpu));
+    assert_eq!((hash(&h), h.time()), (before, t), "the state carried");
+    let line = h.frame().device;
+    println!("asked for the GPU: {line}");
+    if cfg!(feature = "gpu") {
+        // On the GPU wherever an adapter exists, a software one too (asked for by name).
+        assert!(line.starts_with("GPU: ") || line.starts_with("CPU (no GPU adapter"), "{line}");
+    } else {
+        assert!(line.starts_with("CPU (this build has no GPU solver"), "{line}");
+    }
 }

@@ -6,7 +6,7 @@
 
 use crate::reference::martin_moyce::{relative_errors, surge_front_table};
 use crate::scene::{SceneSpec, load_scene};
-use crate::session::headless_app;
+use crate::sim::device::DeviceKind;
 use crate::sim::{SimClock, StageTimers, WorkCounters};
 use clap::Args;
 use serde::Serialize;
@@ -48,6 +48,11 @@ pub struct BenchArgs {
     /// throughputs and their ratio (the figure that holds on a noisy machine).
     #[arg(long, value_name = "PATH", conflicts_with_all = ["ranks", "effects"])]
     pub baseline: Option<PathBuf>,
+    /// Where the cases run: `cpu` (default) or `gpu` (a build with `--features gpu`): prints the
+    /// adapter and backend, and each case's share of wall time spent moving state between host
+    /// and device. A case the GPU path does not run is skipped with the reason.
+    #[arg(long, value_enum, conflicts_with_all = ["ranks", "effects", "baseline"])]
+    pub device: Option<crate::sim::device::DeviceKind>,
 }
 
 /// One benchmark result.
@@ -75,6 +80,11 @@ pub struct Record {
     pub pair_evaluations_per_particle_step: f64,
     /// True when the figures are projected from a smaller run rather than measured.
     pub extrapolated: bool,
+    /// What ran the case (`device`, `adapter`, `backend`, `software`).
+    #[serde(flatten)]
+    pub device: crate::sim::device::DeviceReport,
+    /// Share of the measured wall time spent moving state between host and device.
+    pub transfer_share: f64,
 }
 
 /// Martin & Moyce's table, as the tests use it.
@@ -117,11 +127,30 @@ pub(super) fn measure(
     length: Length,
     threads: Option<usize>,
 ) -> Record {
+    measure_on(name, scene, steps, length, threads, DeviceKind::Cpu).expect("the CPU runs every case")
+}
+
+/// [`measure`] on `device`; the reason where the GPU path cannot run the case.
+pub(super) fn measure_on(
+    name: &str,
+    scene: SceneSpec,
+    steps: u64,
+    length: Length,
+    threads: Option<usize>,
+    device: DeviceKind,
+) -> Result<Record, String> {
     let rss0 = resident_bytes();
-    let mut app = headless_app(scene, threads);
+    let mut app = crate::session::headless_app_on(scene, threads, None, device);
+    if let Some(why) = app.world().get_resource::<crate::sim::device::DeviceFallback>() {
+        return Err(why.0.clone());
+    }
     // The particle entities mirrored every step, as for a reader of them (the window, a user's
-    // probe): the sync share is what that costs. A run without a reader writes nothing.
-    app.insert_resource(crate::sim::entities::ParticleMirror { every: 1 });
+    // probe): the sync share is what that costs. A run without a reader writes nothing. Not on a
+    // device, where it would read the whole state back every step: there the host copy is read
+    // only where the case ends.
+    if device == DeviceKind::Cpu {
+        app.insert_resource(crate::sim::entities::ParticleMirror { every: 1 });
+    }
     crate::sim::app::ready(&mut app);
     let warmup = match length {
         Length::Steps => 5,
@@ -133,6 +162,8 @@ pub(super) fn measure(
     }
     let c0 = app.world().resource::<SimClock>().clone();
     let t0 = app.world().resource::<StageTimers>().clone();
+    let transfers = |world: &bevy::prelude::World| crate::session::sim(world).transfer_seconds(world);
+    let x0 = transfers(app.world());
     let pairs0 = app.world().resource::<WorkCounters>().pressure_pairs;
     let start = Instant::now();
     let t_scale = (2.0 * 9.81f64).sqrt();
@@ -152,7 +183,10 @@ pub(super) fn measure(
     for _ in 0..steps {
         app.update();
     }
+    // The state back on the host, as a run's end reads it: part of the case's time.
+    sim_of(&app).sync_to_host(app.world_mut());
     let wall = start.elapsed().as_secs_f64();
+    let transfer_s = transfers(app.world()) - x0;
     let surge_front_max_error = match length {
         Length::Steps | Length::FewSteps(_) | Length::ToTime(_) => None,
         Length::ToMartinMoyce => {
@@ -176,7 +210,7 @@ pub(super) fn measure(
     let diff = StageTimers {
         seconds: t1.seconds.since(&t0.seconds, 1.0),
     };
-    Record {
+    Ok(Record {
         case: name.into(),
         dim: sim.dimension(),
         particles,
@@ -201,7 +235,13 @@ pub(super) fn measure(
             as f64
             / (c1.particle_steps - c0.particle_steps).max(1) as f64,
         extrapolated: false,
-    }
+        device: sim.device_report(world),
+        transfer_share: transfer_s / wall,
+    })
+}
+
+fn sim_of(app: &bevy::prelude::App) -> std::sync::Arc<dyn crate::session::Simulation> {
+    crate::session::sim(app.world())
 }
 
 /// The seed's 3D case at the paper's spacing projected from `coarse` (the same scene at a
@@ -231,6 +271,8 @@ fn extrapolate(name: &str, scene: &SceneSpec, coarse: &Record, coarse_dx: f64) -
         bytes_per_particle: coarse.bytes_per_particle,
         pair_evaluations_per_particle_step: coarse.pair_evaluations_per_particle_step,
         extrapolated: true,
+        device: coarse.device.clone(),
+        transfer_share: coarse.transfer_share,
     }
 }
 
@@ -263,6 +305,11 @@ fn print_row(r: &Record) {
 
 pub fn bench(args: &BenchArgs) -> i32 {
     let mut records: Vec<Record> = Vec::new();
+    let device = args.device.unwrap_or_default();
+    let run = |name: &str, scene: SceneSpec, length: Length| {
+        measure_on(name, scene, args.steps, length, args.threads, device)
+    };
+    let mut announced = false;
     println!(
         "{:<24} {:>3} {:>9} {:>8} {:>8} {:>8} {:>12} {:>9} {:>6} {:>6} {:>9} {:>8}",
         "case",
@@ -311,7 +358,13 @@ pub fn bench(args: &BenchArgs) -> i32 {
                 projected.case = format!("{name}_projected");
                 print_row(&projected);
                 records.push(projected);
-                measure(name, scene, args.steps, length, args.threads)
+                match run(name, scene, length) {
+                    Ok(r) => r,
+                    Err(why) => {
+                        eprintln!("{name}: skipped: {why}");
+                        continue;
+                    }
+                }
             } else {
                 eprintln!(
                     "{name}: {:.1} GB projected does not fit in 3/4 of the available memory: extrapolated from {}",
@@ -321,9 +374,29 @@ pub fn bench(args: &BenchArgs) -> i32 {
                 projected
             }
         } else {
-            measure(name, scene, args.steps, length, args.threads)
+            match run(name, scene, length) {
+                Ok(r) => r,
+                Err(why) => {
+                    eprintln!("{name}: skipped: {why}");
+                    continue;
+                }
+            }
         };
+        if device != DeviceKind::Cpu && !announced {
+            let d = &r.device;
+            println!(
+                "# device {}: adapter {}, backend {}{}",
+                d.device,
+                d.adapter,
+                d.backend,
+                if d.software { " (a software adapter: correct, not fast)" } else { "" }
+            );
+            announced = true;
+        }
         print_row(&r);
+        if device != DeviceKind::Cpu {
+            println!("#   {}: {:.1} % of the wall time in host-device transfers", r.case, 100.0 * r.transfer_share);
+        }
         records.push(r);
     }
     if let Some(path) = &args.json {

@@ -43,6 +43,8 @@ fn run_case(binary: &Path, name: &str, steps: u64, threads: Option<usize>, json:
         bytes_per_particle: r["bytes_per_particle"].as_f64(),
         pair_evaluations_per_particle_step: r["pair_evaluations_per_particle_step"].as_f64().unwrap_or(f64::NAN),
         extrapolated: false,
+        device: crate::sim::device::DeviceReport::cpu(),
+        transfer_share: 0.0,
     })
 }
 

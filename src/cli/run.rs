@@ -4,7 +4,6 @@ use crate::output::checkpoint;
 use crate::output::export::ExportLog;
 use crate::parallel::{Collectives, Ranks};
 use crate::scene::{FrameFormat, SceneSpec, load_scene};
-use crate::session::headless_app_across;
 use crate::sim::{SimClock, SimStatus, run_headless};
 use bevy::prelude::*;
 use clap::Args;
@@ -60,6 +59,10 @@ pub struct RunArgs {
     /// Threads for the solver (default: all cores).
     #[arg(long)]
     pub threads: Option<usize>,
+    /// Where the solver runs: `cpu`, or `gpu` (a build with `--features gpu`; the scene must be
+    /// one the GPU path runs, docs/gpu.md). The window takes the GPU by itself where it can.
+    #[arg(long, value_enum)]
+    pub device: Option<crate::sim::device::DeviceKind>,
     /// Write into an output directory that already holds results.
     #[arg(long)]
     pub force: bool,
@@ -184,6 +187,7 @@ fn run_window(scene: SceneSpec, scene_path: &Path, args: &RunArgs) -> i32 {
         frames: args.frames,
         screenshot: args.screenshot.clone(),
         scene_spacing: args.scene_spacing,
+        device: args.device,
     })
 }
 
@@ -256,7 +260,16 @@ fn run_scene(
     let mut end = scene.end_time;
     let name = scene.name.clone();
     let format = scene.output.format;
-    let mut app = headless_app_across(scene, args.threads, ranks.clone());
+    let device = args.device.unwrap_or_default();
+    if device == crate::sim::device::DeviceKind::Gpu && ranks.is_some() {
+        eprintln!("error: --device gpu runs in one process (no --ranks, no mpirun)");
+        return 2;
+    }
+    let mut app = crate::session::headless_app_on(scene, args.threads, ranks.clone(), device);
+    if let Some(why) = app.world().get_resource::<crate::sim::device::DeviceFallback>() {
+        eprintln!("error: --device gpu: {}", why.0);
+        return 2;
+    }
     let sim = crate::session::sim(app.world());
     sim.add_export(&mut app, out, format);
     crate::sim::app::ready(&mut app);

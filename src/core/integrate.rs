@@ -24,20 +24,32 @@ pub fn advection_dt<const D: usize>(
     } else {
         scheme.h()
     };
+    // The largest ν + ν_t of a fluid particle; ν_t is zero without `Turbulence`, so the
+    // reduction over it is skipped there.
+    let nu_t = if viscous && scheme.turbulence.is_some() {
+        (0..parts.len())
+            .into_par_iter()
+            .with_min_len(1024)
+            .filter(|&i| parts.kind[i].is_fluid())
+            .map(|i| parts.eddy_viscosity[i])
+            .reduce(|| 0.0f32, f32::max)
+    } else {
+        0.0
+    };
+    advection_dt_at(vmax, h, scheme, viscous, nu_t)
+}
+
+/// Δt_adv from the largest speed `vmax`, the smallest h and the largest eddy viscosity (a
+/// device measures them itself).
+pub fn advection_dt_at<const D: usize>(
+    vmax: f32,
+    h: f32,
+    scheme: &Scheme<D>,
+    viscous: bool,
+    nu_t: f32,
+) -> f32 {
     let mut dt = scheme.cfl.advection * h / vmax.max(scheme.reference_velocity).max(1e-12);
     if viscous {
-        // The largest ν + ν_t of a fluid particle; ν_t is zero without `Turbulence`, so the
-        // reduction over it is skipped there.
-        let nu_t = if scheme.turbulence.is_some() {
-            (0..parts.len())
-                .into_par_iter()
-                .with_min_len(1024)
-                .filter(|&i| parts.kind[i].is_fluid())
-                .map(|i| parts.eddy_viscosity[i])
-                .reduce(|| 0.0f32, f32::max)
-        } else {
-            0.0
-        };
         let nu = scheme.largest_kinematic_viscosity() + nu_t;
         if nu > 0.0 {
             dt = dt.min(scheme.cfl.viscous * scheme.h() * scheme.h() / nu);
@@ -65,6 +77,11 @@ pub fn acoustic_dt<const D: usize>(parts: &Particles<D>, scheme: &Scheme<D>) -> 
         .filter(|&i| parts.kind[i].is_fluid())
         .map(|i| parts.c[i] + parts.vel[i].norm())
         .reduce(|| 0.0f32, f32::max);
+    acoustic_dt_at(signal, scheme)
+}
+
+/// Δt_ac from the largest c + |v| (fixed h).
+pub fn acoustic_dt_at<const D: usize>(signal: f32, scheme: &Scheme<D>) -> f32 {
     scheme.cfl.acoustic * scheme.h() / signal.max(1e-12)
 }
 

@@ -70,6 +70,12 @@ impl Kernel {
         -(self.dim as f32 * self.value(r) + r * self.derivative(r)) * self.inv_h
     }
 
+    /// The normalisation α_d/h^d folded into [`Self::value`] (for a device that evaluates the
+    /// same polynomials).
+    pub fn normalisation(&self) -> f32 {
+        self.alpha
+    }
+
     /// Support radius (the kernel is zero beyond it).
     #[inline]
     pub fn support(&self) -> f32 {

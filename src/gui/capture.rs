@@ -124,6 +124,7 @@ fn count_frames(
             "simulation: {} particles, t = {:.4} s, {} advection steps, {:.1} ms per step on the simulation thread, {:.3}x real time",
             d.particles, f.time, f.advection_steps, step_ms, d.achieved_speed
         );
+        println!("device: {}", f.device);
         // The pace the window kept, against the same interval run headless (issue 15: the
         // window should keep ≥ 70 % of headless throughput).
         if let (Some((w0, t0, n0)), Some((w1, t1, n1))) = (cap.sim_from, cap.sim_last) {

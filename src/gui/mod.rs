@@ -26,6 +26,8 @@ pub struct WindowOptions {
     pub screenshot: Option<PathBuf>,
     /// Run at the scene's spacing instead of the one chosen for watching.
     pub scene_spacing: bool,
+    /// `--device`: None picks the GPU where the scene runs there and a hardware adapter exists.
+    pub device: Option<crate::sim::device::DeviceKind>,
 }
 
 /// The window's resolution choice, for the panel and the capture report (None: the scene's own
@@ -161,6 +163,7 @@ pub fn run_window(opts: WindowOptions) -> i32 {
         threads: Some(budget),
         thread_setup: Some(lower_priority),
         pool: Some(pool),
+        device: opts.device,
     })
     .insert_resource(FrameLimiter {
         interval: every,

@@ -78,6 +78,7 @@ pub fn write<const D: usize>(world: &mut World, dir: &Path) -> std::io::Result<(
 /// simulation across a rebuild of its schedule). The particles are whole records
 /// (`core::record`), in the core's order; a split run's rank saves the ones it owns.
 pub fn encode<const D: usize>(world: &mut World) -> std::io::Result<Vec<u8>> {
+    crate::sim::host_copy::sync_to_host::<D>(world);
     let mut q = world.query::<(&Probe, &ProbeSeries)>();
     let probes = q
         .iter(world)
@@ -269,6 +270,13 @@ impl Checkpoint {
             log.next_frame = h.next_frame;
         }
         world.insert_resource(crate::sim::probes::RestoredProbes(h.probes));
+        // A run on a device continues from the restored state there.
+        world.resource_scope(|world, st: Mut<SphState<D>>| {
+            if let Some(mut dev) = world.get_resource_mut::<crate::sim::device::OnDevice<D>>() {
+                dev.stages.upload(&st);
+                dev.host_stale = false;
+            }
+        });
         Ok(())
     }
 }

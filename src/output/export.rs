@@ -42,7 +42,23 @@ impl<const D: usize> Plugin for ExportPlugin<D> {
         })
         .init_resource::<ExportLog>()
         .add_systems(PostStartup, write_frame::<D>)
-        .add_systems(FixedUpdate, write_frame::<D>.after(SphSystems::Writeback));
+        .add_systems(
+            FixedUpdate,
+            (sync_for_frame::<D>, write_frame::<D>)
+                .chain()
+                .after(SphSystems::Writeback),
+        );
+    }
+}
+
+/// A run on a device: the host copy brought up to date when a frame is due.
+fn sync_for_frame<const D: usize>(world: &mut World) {
+    let clock = world.resource::<SimClock>();
+    let due = world
+        .get_resource::<ExportLog>()
+        .is_some_and(|l| clock.time + 1e-12 >= l.next_frame || clock.finished());
+    if due {
+        crate::sim::host_copy::sync_to_host::<D>(world);
     }
 }
 
@@ -186,6 +202,12 @@ pub struct Summary {
     /// The instruction set the pair loops ran with: `avx2+fma` where the CPU has it, `baseline`
     /// otherwise or under `SLUICE_PORTABLE=1` (the same bits either way: src/core/wide.rs).
     pub pair_loops: &'static str,
+    /// What ran the simulation: `device` (`cpu` or `gpu`) and, on a GPU, its `adapter`,
+    /// `backend` and whether it is a `software` one (src/sim/device.rs).
+    #[serde(flatten)]
+    pub device: crate::sim::device::DeviceReport,
+    /// Wall seconds spent moving state between host and device (0 on the CPU).
+    pub transfer_s: f64,
     /// Ranks the run was split across (1: one process, not split).
     pub ranks: usize,
     /// A split run: where its ranks ran and what their exchanges cost.
@@ -295,6 +317,10 @@ pub fn summary<const D: usize>(world: &World, wall_time_s: f64) -> Summary {
             .unwrap_or(0),
         state_hash: format!("{:016x}", crate::sim::state::hash_particles(p)),
         pair_loops: if crate::core::wide::wide_path() { "avx2+fma" } else { "baseline" },
+        device: crate::sim::device::report::<D>(world),
+        transfer_s: world
+            .get_resource::<crate::sim::device::OnDevice<D>>()
+            .map_or(0.0, |d| d.stages.transfers().1),
         ranks: split.map_or(1, |d| d.comm.size()),
         split: split_report,
     }
@@ -308,6 +334,7 @@ pub fn write_final_outputs<const D: usize>(
 ) -> std::io::Result<Summary> {
     // Every rank of a split run builds the summary (its numbers are reduced over the ranks);
     // rank 0 writes the files, whose contents every rank holds alike.
+    crate::sim::host_copy::sync_to_host::<D>(world);
     let summary = summary::<D>(world, wall_time_s);
     if world
         .get_resource::<Decomposition>()

@@ -53,6 +53,9 @@ pub enum SandboxCommand {
     /// Show this particle (by id) in the inspector, or none. The host reads it from the
     /// particle's entity.
     Inspect(Option<u32>),
+    /// Run on this device from here on (the state carries over): the GPU where it can run the
+    /// scene (on a software adapter too), else the CPU with the reason.
+    SetDevice(crate::sim::device::DeviceKind),
     /// Replace the scene (scene picker, or the open file changed on disk).
     Load {
         scene: Box<SceneSpec>,

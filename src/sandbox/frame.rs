@@ -93,6 +93,8 @@ pub struct Frame {
     pub advection_steps: u64,
     pub status: SimStatus,
     pub dx: f32,
+    /// What runs the simulation: `GPU: adapter (backend)` or `CPU (why not the GPU)`.
+    pub device: String,
     /// Positions padded to 3 components.
     pub pos: Vec<[f32; 3]>,
     pub vel: Vec<[f32; 3]>,
@@ -225,6 +227,7 @@ mod tests {
 
 /// The frame of the app's current state (the host adds its own fields: rates, entities, notice).
 pub fn frame_of<const D: usize>(world: &mut World) -> Frame {
+    crate::sim::host_copy::sync_to_host::<D>(world);
     let mut q = world.query::<(&Probe, &ProbeSeries)>();
     let probes: Vec<ProbeView> = q
         .iter(world)
@@ -265,6 +268,7 @@ pub fn frame_of<const D: usize>(world: &mut World) -> Frame {
         advection_steps: clock.advection_steps,
         status: world.resource::<SimStatus>().clone(),
         dx: st.dx,
+        device: super::device::device_line(world),
         pos: p.pos.iter().map(|&x| x.padded()).collect(),
         vel: p.vel.iter().map(|&v| v.padded()).collect(),
         speed: p.vel.iter().map(|v| v.norm()).collect(),

@@ -55,10 +55,17 @@ pub struct SimHost {
     pub notice: Option<String>,
     /// The particle id the inspector shows.
     pub(super) inspected: Option<u32>,
+    /// `--device` (None: the GPU where it can run the scene on a hardware adapter).
+    pub(super) device: Option<crate::sim::device::DeviceKind>,
 }
 
-fn build_app(scene: &SceneSpec, threads: Option<usize>) -> App {
+fn build_app(
+    scene: &SceneSpec,
+    threads: Option<usize>,
+    device: Option<crate::sim::device::DeviceKind>,
+) -> App {
     let mut app = headless_app(scene.clone(), threads);
+    super::device::choose(&mut app, device);
     crate::sim::app::ready(&mut app);
     // The solver's parallelism is rayon's; the systems run in their fixed order anyway
     // (bin → density → forces → integrate → diagnostics).
@@ -76,9 +83,19 @@ fn run_startup(app: &mut App, status: SimStatus) {
 }
 
 impl SimHost {
-    /// A host running `scene` (paused if `paused`).
+    /// A host running `scene`, on the GPU where it can run the scene on a hardware adapter.
     pub fn new(scene: SceneSpec, path: Option<PathBuf>, threads: Option<usize>) -> Self {
-        let mut app = build_app(&scene, threads);
+        Self::with_device(scene, path, threads, None)
+    }
+
+    /// A host running `scene` on `device` (`None`: chosen as [`super::device::choose`] says).
+    pub fn with_device(
+        scene: SceneSpec,
+        path: Option<PathBuf>,
+        threads: Option<usize>,
+        device: Option<crate::sim::device::DeviceKind>,
+    ) -> Self {
+        let mut app = build_app(&scene, threads, device);
         run_startup(&mut app, SimStatus::Running);
         let mut host = SimHost {
             app,
@@ -100,6 +117,7 @@ impl SimHost {
             references: vec![],
             notice: None,
             inspected: None,
+            device,
         };
         host.after_build();
         host
@@ -255,6 +273,11 @@ impl SimHost {
                 self.restart_if_valid(scene);
             }
             SandboxCommand::Inspect(id) => self.inspected = id,
+            SandboxCommand::SetDevice(kind) => {
+                self.device = Some(kind);
+                let scene = self.edited_scene();
+                self.rebuild_carrying_state(scene);
+            }
             SandboxCommand::Load { scene, path } => self.restart(*scene, path),
         }
     }
@@ -265,7 +288,7 @@ impl SimHost {
             SimStatus::Paused => SimStatus::Paused,
             _ => SimStatus::Running,
         };
-        let mut app = build_app(&scene, self.threads);
+        let mut app = build_app(&scene, self.threads, self.device);
         run_startup(&mut app, status);
         self.app = app;
         self.scene = scene;
@@ -295,7 +318,7 @@ impl SimHost {
                 return;
             }
         };
-        let mut app = build_app(&scene, self.threads);
+        let mut app = build_app(&scene, self.threads, self.device);
         if let Err(e) = crate::session::sim(app.world()).restore(ck, app.world_mut()) {
             self.notice = Some(format!("cannot carry the state over: {e}"));
             return;

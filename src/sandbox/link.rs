@@ -44,6 +44,7 @@ impl SimLink {
         threads: Option<usize>,
         thread_setup: Option<fn()>,
         pool: Option<Arc<rayon::ThreadPool>>,
+        device: Option<crate::sim::device::DeviceKind>,
     ) -> Self {
         let (tx, rx) = mpsc::channel::<SandboxCommand>();
         let mailbox = Arc::new(Mutex::new(Mailbox::default()));
@@ -56,7 +57,7 @@ impl SimLink {
                 }
                 let mb2 = mb.clone();
                 let run = std::panic::AssertUnwindSafe(move || {
-                    let mut host = SimHost::new(scene, path, threads);
+                    let mut host = SimHost::with_device(scene, path, threads, device);
                     let publish = |host: &mut SimHost| {
                         let f = Arc::new(host.frame());
                         let mut m = mb2.lock().expect("mailbox");
@@ -172,6 +173,8 @@ pub struct SandboxPlugin {
     pub thread_setup: Option<fn()>,
     /// The rayon pool the solver runs in (None: the global pool).
     pub pool: Option<Arc<rayon::ThreadPool>>,
+    /// `--device` (None: the GPU where it can run the scene on a hardware adapter).
+    pub device: Option<crate::sim::device::DeviceKind>,
 }
 
 impl Plugin for SandboxPlugin {
@@ -182,6 +185,7 @@ impl Plugin for SandboxPlugin {
             self.threads,
             self.thread_setup,
             self.pool.clone(),
+            self.device,
         ))
         .insert_resource(SceneWatch::new(self.path.clone()))
         .init_resource::<SimView>()

@@ -5,6 +5,7 @@
 //! the panel's logic is testable here without a display.
 
 pub mod commands;
+pub mod device;
 mod drag;
 pub mod frame;
 pub mod host;

@@ -2,6 +2,7 @@
 //! so it pays nothing for it (see `tests/schedule_effects.rs`).
 
 use super::sets::{AcousticSchedule, AcousticSystems, DensitySystems, SphSystems};
+use super::device::OnDevice;
 use super::state::*;
 use crate::core::correction::update_correction;
 use crate::core::integrate::{add_body_force, update_pressure};
@@ -268,7 +269,11 @@ impl<const D: usize> Plugin for EffectPlugins<D> {
     }
 }
 
-fn apply_gravity<const D: usize>(mut st: ResMut<SphState<D>>) {
+fn apply_gravity<const D: usize>(mut st: ResMut<SphState<D>>, dev: Option<Res<OnDevice<D>>>) {
+    // On a device the momentum pass adds it (one dispatch fewer per sub-step).
+    if dev.is_some() {
+        return;
+    }
     let g = st.scheme.gravity;
     add_body_force(&mut st.particles, g);
 }
@@ -277,8 +282,13 @@ fn viscous_forces<const D: usize>(
     mut st: ResMut<SphState<D>>,
     mut timers: ResMut<StageTimers>,
     mut work: ResMut<WorkCounters>,
+    dev: Option<ResMut<OnDevice<D>>>,
 ) {
     let t0 = Instant::now();
+    if let Some(mut dev) = dev {
+        dev.stages.viscosity();
+        return timers.add(Stage::Forces, t0);
+    }
     let st = &mut *st;
     work.viscous_pairs += viscous_acceleration(&mut st.particles, &st.neighbours, &st.scheme);
     timers.add(Stage::Forces, t0);
@@ -288,8 +298,13 @@ fn kernel_correction<const D: usize>(
     mut st: ResMut<SphState<D>>,
     mut timers: ResMut<StageTimers>,
     mut work: ResMut<WorkCounters>,
+    dev: Option<ResMut<OnDevice<D>>>,
 ) {
     let t0 = Instant::now();
+    if let Some(mut dev) = dev {
+        dev.stages.correct_kernel();
+        return timers.add(Stage::Density, t0);
+    }
     let st = &mut *st;
     work.correction_pairs += update_correction(&mut st.particles, &st.neighbours);
     timers.add(Stage::Density, t0);
@@ -310,8 +325,13 @@ fn density_reinitialisation<const D: usize>(
     mut st: ResMut<SphState<D>>,
     mut timers: ResMut<StageTimers>,
     mut work: ResMut<WorkCounters>,
+    dev: Option<ResMut<OnDevice<D>>>,
 ) {
     let t0 = Instant::now();
+    if let Some(mut dev) = dev {
+        dev.stages.reinitialise_density();
+        return timers.add(Stage::Density, t0);
+    }
     let st = &mut *st;
     work.reinitialisation_pairs +=
         reinitialise_density(&mut st.particles, &st.neighbours, &st.scheme);

@@ -3,10 +3,12 @@
 //! front ends reach it through [`crate::session`].
 
 pub mod app;
+pub mod device;
 pub mod effect_systems;
 pub mod effects;
 pub mod entities;
 pub mod face;
+pub mod host_copy;
 pub mod plugin;
 pub mod probes;
 pub mod sets;

@@ -106,6 +106,7 @@ impl<const D: usize> Plugin for SphCorePlugin<D> {
                     run_acoustic_substeps::<D>.in_set(SphSystems::Integrate),
                     (
                         advance_clock::<D>,
+                        super::host_copy::sync_when_due::<D>,
                         super::wall_fill::record_wall_fill::<D>,
                         guard::<D>,
                         sample_probes::<D>,

@@ -1,6 +1,7 @@
 //! The systems of the core schedule: thin wrappers that time a stage and call the numerical core.
 
 use super::sets::{AcousticSchedule, AgreeOnStep, CountedParticles, SubstepDt};
+use super::device::OnDevice;
 use super::state::*;
 use crate::core::grid::{build_neighbours_except, sort_by_cell, sort_by_cell_anchored};
 use crate::core::integrate;
@@ -132,8 +133,14 @@ pub fn bin_and_list<const D: usize>(
     mut st: ResMut<SphState<D>>,
     mut timers: ResMut<StageTimers>,
     mut work: ResMut<WorkCounters>,
+    dev: Option<ResMut<OnDevice<D>>>,
 ) {
     let t0 = Instant::now();
+    if let Some(mut dev) = dev {
+        dev.stages.bin();
+        dev.host_stale = true;
+        return timers.add(Stage::Bin, t0);
+    }
     let st = &mut *st;
     // Local work, no exchange: it may take a pool thread in a split run too.
     on_pool_thread(|| {
@@ -153,10 +160,16 @@ pub fn run_acoustic_substeps<const D: usize>(world: &mut World) {
     let viscous = world.resource::<SphState<D>>().scheme.viscosity > 0.0;
     let agree = world.get_resource::<AgreeOnStep>().map(|a| a.0.clone());
     let agreed = |dt: f64| agree.as_ref().map_or(dt, |f| f(dt));
+    // On a device its own measure gives the limits: one small read-back a sub-step.
+    let measure = super::device::measure_into_clock::<D>;
+    let first = measure(world);
     let (dt_adv, remaining_time) = {
         let st = world.resource::<SphState<D>>();
         let clock = world.resource::<SimClock>();
-        let dt = integrate::advection_dt(&st.particles, &st.scheme, viscous) as f64;
+        let dt = match first {
+            Some(m) => integrate::advection_dt_at(m.max_speed, st.scheme.h(), &st.scheme, viscous, 0.0),
+            None => integrate::advection_dt(&st.particles, &st.scheme, viscous),
+        } as f64;
         (agreed(dt), clock.end_time - clock.time)
     };
     // Land exactly on end_time rather than overshooting it.
@@ -171,11 +184,16 @@ pub fn run_acoustic_substeps<const D: usize>(world: &mut World) {
             (p.len() as u64, p.fluid_count() as u64)
         }
     };
+    let mut next = first;
     let mut sub_steps = |world: &mut World| {
         while used < dt_adv * (1.0 - 1e-9) {
+            let m = next.take().or_else(|| measure(world));
             let dt_ac = {
                 let st = world.resource::<SphState<D>>();
-                agreed(integrate::acoustic_dt(&st.particles, &st.scheme) as f64)
+                agreed(match m {
+                    Some(m) => integrate::acoustic_dt_at(m.max_signal, &st.scheme),
+                    None => integrate::acoustic_dt(&st.particles, &st.scheme),
+                } as f64)
             };
             let dt = dt_ac.min(dt_adv - used);
             world.resource_mut::<SubstepDt>().0 = dt as f32;
@@ -195,6 +213,8 @@ pub fn run_acoustic_substeps<const D: usize>(world: &mut World) {
     } else {
         sub_steps(world);
     }
+    // The step's last state, measured for the guard (and its put-backs counted).
+    measure(world);
     world
         .resource_mut::<StageTimers>()
         .add(Stage::Integrate, t0);
@@ -204,7 +224,11 @@ pub fn run_acoustic_substeps<const D: usize>(world: &mut World) {
 pub fn half_kick_density_and_pressure<const D: usize>(
     mut st: ResMut<SphState<D>>,
     dt: Res<SubstepDt>,
+    dev: Option<ResMut<OnDevice<D>>>,
 ) {
+    if let Some(mut dev) = dev {
+        return dev.stages.half_kick_density_and_pressure(dt.0);
+    }
     let st = &mut *st;
     integrate::kick_density(&mut st.particles, 0.5 * dt.0);
     integrate::update_pressure(&mut st.particles, &st.scheme);
@@ -214,13 +238,24 @@ pub fn half_kick_density_and_pressure<const D: usize>(
 pub fn riemann_momentum<const D: usize>(
     mut st: ResMut<SphState<D>>,
     mut work: ResMut<WorkCounters>,
+    dev: Option<ResMut<OnDevice<D>>>,
 ) {
+    if let Some(mut dev) = dev {
+        return dev.stages.momentum();
+    }
     let st = &mut *st;
     work.pressure_pairs += momentum_rates(&mut st.particles, &st.neighbours, &st.scheme);
 }
 
 /// v += Δt·dv/dt, then the first half drift.
-pub fn kick_velocity_half_drift<const D: usize>(mut st: ResMut<SphState<D>>, dt: Res<SubstepDt>) {
+pub fn kick_velocity_half_drift<const D: usize>(
+    mut st: ResMut<SphState<D>>,
+    dt: Res<SubstepDt>,
+    dev: Option<ResMut<OnDevice<D>>>,
+) {
+    if let Some(mut dev) = dev {
+        return dev.stages.kick_velocity_half_drift(dt.0);
+    }
     integrate::kick_velocity(&mut st.particles, dt.0);
     integrate::drift(&mut st.particles, 0.5 * dt.0);
 }
@@ -229,7 +264,11 @@ pub fn kick_velocity_half_drift<const D: usize>(mut st: ResMut<SphState<D>>, dt:
 pub fn riemann_continuity<const D: usize>(
     mut st: ResMut<SphState<D>>,
     mut work: ResMut<WorkCounters>,
+    dev: Option<ResMut<OnDevice<D>>>,
 ) {
+    if let Some(mut dev) = dev {
+        return dev.stages.continuity();
+    }
     let st = &mut *st;
     work.pressure_pairs += continuity_rates(&mut st.particles, &st.neighbours, &st.scheme);
 }
@@ -239,7 +278,12 @@ pub fn half_kick_density_half_drift<const D: usize>(
     mut st: ResMut<SphState<D>>,
     mut clock: ResMut<SimClock>,
     dt: Res<SubstepDt>,
+    dev: Option<ResMut<OnDevice<D>>>,
 ) {
+    // On a device the put-backs are counted by its measure (`run_acoustic_substeps`).
+    if let Some(mut dev) = dev {
+        return dev.stages.half_kick_density_half_drift(dt.0);
+    }
     integrate::kick_density(&mut st.particles, 0.5 * dt.0);
     integrate::drift(&mut st.particles, 0.5 * dt.0);
     let (put_backs, deepest) = keep_fluid_out_of_solids(&mut st);
@@ -334,7 +378,13 @@ pub fn guard<const D: usize>(
     clock: Res<SimClock>,
     mut status: ResMut<SimStatus>,
     mut timers: ResMut<StageTimers>,
+    dev: Option<Res<OnDevice<D>>>,
 ) {
+    // On a device the check ran there (its measure); the host copy, synced when it found a bad
+    // particle, is scanned only then, to name it.
+    if dev.is_some_and(|d| !d.last.bad) {
+        return;
+    }
     let t0 = Instant::now();
     let p = &st.particles;
     let gas = st.scheme.eos.is_gas();

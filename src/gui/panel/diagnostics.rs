@@ -16,6 +16,7 @@ pub(super) fn diagnostics_section(ui: &mut egui::Ui, frame: &Frame, render_ms: f
             "particles",
             format!("{} ({} fluid)", d.particles, d.fluid_particles),
         );
+        row("device", frame.device.clone());
         row("simulated time", format!("{:.4} s", frame.time));
         row("advection steps", frame.advection_steps.to_string());
         row(

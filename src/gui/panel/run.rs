@@ -65,4 +65,26 @@ pub(super) fn run_section(ui: &mut egui::Ui, frame: &Frame, send: &mut impl FnMu
             },
         );
     }
+    device_row(ui, frame, send);
+}
+
+/// What runs the simulation, and a switch to the other device (the state carries over).
+fn device_row(ui: &mut egui::Ui, frame: &Frame, send: &mut impl FnMut(SandboxCommand)) {
+    use crate::sim::device::DeviceKind;
+    ui.horizontal_wrapped(|ui| {
+        ui.label(&frame.device);
+        let on_gpu = frame.device.starts_with("GPU");
+        let (label, kind) = if on_gpu {
+            ("use the CPU", DeviceKind::Cpu)
+        } else {
+            ("try the GPU", DeviceKind::Gpu)
+        };
+        if ui
+            .small_button(label)
+            .on_hover_text("rebuilds the run on the other device, carrying its state")
+            .clicked()
+        {
+            send(SandboxCommand::SetDevice(kind));
+        }
+    });
 }
