@@ -135,6 +135,11 @@ impl<const D: usize> Simulation for Core<D> {
         crate::sim::plugin::apply_scheme::<D>(world, scene)
     }
     fn roughness(&self, world: &World) -> (f64, f64, usize) {
+        // It reads the host's neighbour lists, which a device run does not keep up to date.
+        assert!(
+            !world.contains_resource::<crate::sim::device::OnDevice<D>>(),
+            "roughness reads the CPU's neighbour lists: not of a run on a device"
+        );
         let st = world.resource::<SphState<D>>();
         // Half the fluid neighbours of a full lattice support: fewer means a free surface.
         let r = st.scheme.kernel.support() / st.dx;

@@ -14,7 +14,7 @@ mod support;
 mod transfer;
 
 pub use device::{AdapterReport, adapter};
-pub use solver::{GpuSolver, Measure};
+pub use solver::GpuSolver;
 pub use stages::attach;
 pub use support::supports;
 

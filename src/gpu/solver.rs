@@ -8,24 +8,12 @@ use super::layout::{Lattice, Params, overrides, put_back_band, solid_records};
 use crate::core::particles::Particles;
 use crate::core::scheme::Scheme;
 use crate::geometry::solid::SolidInfo;
+use crate::sim::device::DeviceMeasure;
 use wgpu::util::DeviceExt;
 
 const GROUP: u32 = 64;
 /// Workgroups per dispatch row: a dispatch wider than the API's 65,535 wraps into rows.
 const ROW: u32 = 65_535;
-
-/// What [`GpuSolver::measure`] reads back: the step limits' maxima and the guard's verdict.
-#[derive(Clone, Copy, Debug, Default)]
-pub struct Measure {
-    pub max_speed: f32,
-    pub max_signal: f32,
-    /// The first particle (in device order) the guard found bad.
-    pub bad: Option<u32>,
-    /// Put-backs since the last measure.
-    pub put_backs: u64,
-    /// The deepest crossing since the last measure [m].
-    pub deepest: f32,
-}
 
 /// The pair passes of src/gpu/sph.wgsl `pairs`, by its PASS constant.
 #[derive(Clone, Copy)]
@@ -59,7 +47,6 @@ pub struct GpuSolver {
     pub(super) queue: wgpu::Queue,
     pub adapter: AdapterReport,
     pub(super) n: u32,
-    dim: usize,
     params: Params,
     pub(super) buf: Buffers,
     sph: wgpu::BindGroup,
@@ -68,7 +55,8 @@ pub struct GpuSolver {
     sort_passes: Vec<wgpu::BindGroup>,
     sort_pipes: [wgpu::ComputePipeline; 3],
     blocks: u32,
-    gathers: Vec<(wgpu::BindGroup, &'static str)>,
+    /// One gather per evolving array, and the array it writes back to.
+    gathers: Vec<(wgpu::BindGroup, wgpu::Buffer)>,
     gather_pipe: wgpu::ComputePipeline,
     /// Bytes moved between host and device (uploads and downloads), for the bench's share.
     pub transfer_bytes: u64,
@@ -200,14 +188,13 @@ impl GpuSolver {
             n,
             &buf.vals[0],
             &buf.tmp,
-            &[("x", &buf.x), ("v", &buf.v), ("s", &buf.s), ("a", &buf.a), ("normal", &buf.nrm), ("kind_id", &buf.ki)],
+            &[&buf.x, &buf.v, &buf.s, &buf.a, &buf.nrm, &buf.ki],
         );
         let mut solver = Self {
             device,
             queue,
             adapter,
             n,
-            dim: D,
             params,
             buf,
             sph,
@@ -255,8 +242,7 @@ impl GpuSolver {
         {
             let mut pass = enc.begin_compute_pass(&Default::default());
             self.dispatch(&mut pass, &self.stage["cell_keys"], self.n);
-            for (k, group) in self.sort_passes.iter().enumerate() {
-                let _ = k;
+            for group in &self.sort_passes {
                 for (pipe, groups) in [
                     (&self.sort_pipes[0], self.blocks),
                     (&self.sort_pipes[1], 1),
@@ -269,7 +255,7 @@ impl GpuSolver {
             }
         }
         let bytes = 16 * self.n as u64;
-        for (group, name) in &self.gathers {
+        for (group, dst) in &self.gathers {
             {
                 let mut pass = enc.begin_compute_pass(&Default::default());
                 pass.set_pipeline(&self.gather_pipe);
@@ -277,14 +263,6 @@ impl GpuSolver {
                 let groups = self.n.div_ceil(GROUP).max(1);
                 pass.dispatch_workgroups(groups.min(ROW), groups.div_ceil(ROW), 1);
             }
-            let dst = match *name {
-                "x" => &self.buf.x,
-                "v" => &self.buf.v,
-                "s" => &self.buf.s,
-                "a" => &self.buf.a,
-                "normal" => &self.buf.nrm,
-                _ => &self.buf.ki,
-            };
             enc.copy_buffer_to_buffer(&self.buf.tmp, 0, dst, 0, bytes);
         }
         enc.copy_buffer_to_buffer(&self.buf.x, 0, &self.buf.x0, 0, bytes);
@@ -357,15 +335,16 @@ impl GpuSolver {
 
     /// The step limits' maxima over fluid particles, the guard's first bad particle, and the
     /// put-backs since the last call: one small read-back.
-    pub fn measure(&mut self) -> Measure {
+    pub fn measure(&mut self) -> DeviceMeasure {
         self.run(&[(&self.stage["measure"], self.n)]);
         let src = self.buf.reduce.clone();
         let bytes = self.read(&src, 32);
         let r: &[u32] = bytemuck::cast_slice(&bytes);
-        let m = Measure {
+        // The deepest crossing in metres here; the caller divides by the spacing.
+        let m = DeviceMeasure {
             max_speed: f32::from_bits(r[0]),
             max_signal: f32::from_bits(r[1]),
-            bad: (r[2] != u32::MAX).then(|| r[2] - 1),
+            bad: r[2] != u32::MAX,
             put_backs: r[3] as u64,
             deepest: f32::from_bits(r[4]),
         };
@@ -373,15 +352,12 @@ impl GpuSolver {
         m
     }
 
-    pub fn dimension(&self) -> usize {
-        self.dim
-    }
-
     /// Bytes the device holds per particle (every buffer above, over the particle count).
     pub fn bytes_per_particle(&self) -> f64 {
         // x, v, s, a, ap, normal, x0, kind_id, tmp: 16 B each; correction 48 B; two key and two
-        // index arrays 4 B each; the cells' two ranges are per cell.
-        let per = 9.0 * 16.0 + 48.0 + 16.0;
+        // index arrays 4 B each; the sort's histogram 4 B (256 digits a block of 256); the cells'
+        // two ranges are per cell.
+        let per = 9.0 * 16.0 + 48.0 + 16.0 + 4.0;
         per + 8.0 * self.params.n_cells as f64 / self.n.max(1) as f64
     }
 }

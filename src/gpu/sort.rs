@@ -39,15 +39,15 @@ pub(super) fn build(
     (groups, pipes, blocks)
 }
 
-/// One gather per array: `order` (the sorted indices) applied to `array` into `tmp`; the caller
-/// copies `tmp` back.
+/// One gather per array: `order` (the sorted indices) applied to the array into `tmp`, with the
+/// array the caller copies `tmp` back to.
 pub(super) fn gathers(
     device: &wgpu::Device,
     n: u32,
     order: &wgpu::Buffer,
     tmp: &wgpu::Buffer,
-    arrays: &[(&'static str, &wgpu::Buffer)],
-) -> (Vec<(wgpu::BindGroup, &'static str)>, wgpu::ComputePipeline) {
+    arrays: &[&wgpu::Buffer],
+) -> (Vec<(wgpu::BindGroup, wgpu::Buffer)>, wgpu::ComputePipeline) {
     let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
         label: Some("gather"),
         source: wgpu::ShaderSource::Wgsl(include_str!("gather.wgsl").into()),
@@ -56,7 +56,7 @@ pub(super) fn gathers(
     let u = uniform(device, [n, 0, 0, 0]);
     let groups = arrays
         .iter()
-        .map(|(name, a)| (group(device, &bgl, &[&u, order, a, tmp]), *name))
+        .map(|a| (group(device, &bgl, &[&u, order, a, tmp]), (*a).clone()))
         .collect();
     (groups, pipe(device, &bgl, &module, "gather"))
 }

@@ -43,11 +43,8 @@ impl<const D: usize> DeviceStages<D> for Gpu {
     fn measure(&mut self) -> DeviceMeasure {
         let m = self.solver.measure();
         DeviceMeasure {
-            max_speed: m.max_speed,
-            max_signal: m.max_signal,
-            bad: m.bad.is_some(),
-            put_backs: m.put_backs,
             deepest: m.deepest / self.dx,
+            ..m
         }
     }
     fn download(&mut self, st: &mut SphState<D>) {

@@ -1,9 +1,9 @@
 //! The host copy of a run on a device: [`SphState`] brought up to date where something reads
 //! it (probes, frames, the window's mirror, checkpoints, the summary, the guard naming a bad
-//! particle), with the host's own cells and lists rebuilt for its readers.
+//! particle), with the host's own cells rebuilt for its readers.
 
 use super::device::OnDevice;
-use super::stages::rebuild_lists;
+use super::stages::rebin;
 use super::state::{SimClock, SphState};
 use bevy::prelude::*;
 
@@ -14,9 +14,11 @@ pub fn sync_to_host<const D: usize>(world: &mut World) {
             && dev.host_stale
         {
             dev.stages.download(&mut st);
-            // The host's cells and lists describe its own order, which the probes and the
-            // window read: rebuilt from the state just read (the device keeps its own).
-            rebuild_lists(&mut st);
+            // The host's cells describe its own order, which the probes read: rebuilt from the
+            // state just read (the device keeps its own). Its neighbour lists are not: nothing
+            // on the host reads them during a device run (the device's passes have their own
+            // cell walk; `Simulation::roughness`, their one other reader, refuses a device run).
+            rebin(&mut st);
             dev.host_stale = false;
         }
     });
