@@ -105,6 +105,42 @@ pub(super) fn cases() -> Vec<(&'static str, &'static str, Vec<String>, Length)> 
                 .collect(),
             Length::ToTime(20.0 * (0.6f64 / 9.81).sqrt()),
         ),
+        // The options issue 39 asks to keep their speed, each the 2D 100k case (the limiter is
+        // its default) with one option changed, or the case the option belongs to: compare each
+        // as a ratio between two binaries (`--baseline`), not with the other rows.
+        (
+            "options_classic_2d_100k",
+            "scenes/dam_break_2d.ron",
+            vec!["particle_spacing=0.0028".into(), r#"scheme={"Classic":{"alpha":0.02}}"#.into()],
+            Length::Steps,
+        ),
+        (
+            "options_wendland_2d_100k",
+            "scenes/dam_break_2d.ron",
+            vec!["particle_spacing=0.0028".into(), "kernel=WendlandC2".into()],
+            Length::Steps,
+        ),
+        (
+            "options_full_dissipation_2d_100k",
+            "scenes/dam_break_2d.ron",
+            vec!["particle_spacing=0.0028".into(), "riemann.dissipation=Full".into()],
+            Length::Steps,
+        ),
+        (
+            // Sod's tube (gas, the energy equation, an adaptive smoothing length) at 32,000
+            // particles: the list loops (the lane form needs a fixed h).
+            "options_gas_adaptive_1d",
+            "scenes/sod_shock_tube_1d.ron",
+            vec!["particle_spacing=0.00003125".into()],
+            Length::Steps,
+        ),
+        (
+            // The seed's 2D case with the air phase (two-phase: the list loops).
+            "options_two_phase_2d",
+            "scenes/dam_break_obstacle_2d.ron",
+            vec!["particle_spacing=0.004".into(), r#"effects=["Gravity","Air"]"#.into()],
+            Length::Steps,
+        ),
         (
             "dambreak_val2d_dx0.01",
             "scenes/bench/dambreak_val2d.ron",

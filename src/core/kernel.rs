@@ -1,6 +1,7 @@
 //! Smoothing kernels W(r, h) with support radius 2h: the cubic spline of the seed paper (eq. 6)
 //! and Wendland C2, with their radial derivatives dW/dr.
 
+use super::lanes::Real;
 use serde::{Deserialize, Serialize};
 use std::f32::consts::PI;
 
@@ -117,31 +118,33 @@ impl Kernel {
     /// dW/dr (never positive).
     #[inline]
     pub fn derivative(&self, r: f32) -> f32 {
-        let q = r * self.inv_h;
+        self.slope(r)
+    }
+
+    /// dW/dr over one distance or eight side by side (src/core/lanes.rs): the pieces are
+    /// selected, not branched to, so each lane takes the operations a scalar call takes.
+    #[inline(always)]
+    pub fn slope<T: Real>(&self, r: T) -> T {
+        let k = T::splat;
+        let q = r * k(self.inv_h);
         match self.kind {
             KernelKind::CubicSpline => {
-                let dw = if q < 1.0 {
-                    -2.0 * q + 1.5 * q * q
-                } else if q < 2.0 {
-                    let t = 2.0 - q;
-                    -0.5 * t * t
-                } else {
-                    0.0
-                };
-                self.alpha * dw * self.inv_h
+                let inner = k(-2.0) * q + k(1.5) * q * q;
+                let t = k(2.0) - q;
+                let outer = k(-0.5) * t * t;
+                let dw = T::select(q.lt(k(1.0)), inner, T::select(q.lt(k(2.0)), outer, k(0.0)));
+                k(self.alpha) * dw * k(self.inv_h)
             }
             KernelKind::WendlandC2 => {
-                if q >= 2.0 {
-                    return 0.0;
-                }
-                let t = 1.0 - 0.5 * q;
-                if self.one_d {
+                let t = k(1.0) - k(0.5) * q;
+                let dw = if self.one_d {
                     // d/dq [(1-q/2)^3 (1.5q+1)] = -1.5 (1-q/2)^2 (1.5q+1) + 1.5 (1-q/2)^3 = -3 q (1-q/2)^2
-                    self.alpha * (-3.0 * q * t * t) * self.inv_h
+                    k(self.alpha) * (k(-3.0) * q * t * t) * k(self.inv_h)
                 } else {
                     // d/dq [(1-q/2)^4 (2q+1)] = -5 q (1-q/2)^3
-                    self.alpha * (-5.0 * q * t * t * t) * self.inv_h
-                }
+                    k(self.alpha) * (k(-5.0) * q * t * t * t) * k(self.inv_h)
+                };
+                T::select(q.ge(k(2.0)), k(0.0), dw)
             }
         }
     }

@@ -7,57 +7,16 @@
 
 use super::grid::{NeighbourList, Pair};
 use super::kernel::Kernel;
-use super::particles::{Kind, Particles};
+use super::lane_rates::{continuity_lanes, momentum_lanes};
+use super::pair_sides::{Own, pair_sides, relative_velocity};
+use super::particles::Particles;
 use super::reconstruction::{Gradients, OwnStates, PairStates, Reconstructed, gradients_for};
-use super::riemann::{Interface, SideState, WallPressure};
+use super::riemann::Interface;
 use super::scheme::Scheme;
 use super::vector::Vect;
 use rayon::prelude::*;
 
-/// What a pair loop reads of one particle, packed so that a neighbour costs one cache line
-/// instead of five scattered loads.
-#[derive(Clone, Copy, Debug)]
-pub struct Peer<const D: usize> {
-    pub vel: Vect<D>,
-    pub p: f32,
-    pub rho: f32,
-    pub c: f32,
-    /// Volume m/ρ.
-    pub vol: f32,
-    /// [`FLUID`] or [`AIR`] for the two phases, else the owning solid.
-    pub owner: u16,
-}
-
-pub(super) const FLUID: u16 = u16::MAX;
-pub(super) const AIR: u16 = u16::MAX - 1;
-
-impl<const D: usize> Peer<D> {
-    /// Whether this is a solid's boundary particle (no solid has the phases' indices).
-    #[inline(always)]
-    pub(super) fn is_wall(&self) -> bool {
-        self.owner < AIR
-    }
-}
-
-/// Packs the particles for a pair loop.
-pub fn peers<const D: usize>(parts: &Particles<D>) -> Vec<Peer<D>> {
-    (0..parts.len())
-        .into_par_iter()
-        .with_min_len(1024)
-        .map(|i| Peer {
-            vel: parts.vel[i],
-            p: parts.pressure[i],
-            rho: parts.rho[i],
-            c: parts.c[i],
-            vol: parts.mass[i] / parts.rho[i],
-            owner: match parts.kind[i] {
-                Kind::Fluid => FLUID,
-                Kind::Air => AIR,
-                Kind::Boundary(o) => o,
-            },
-        })
-        .collect()
-}
+pub use super::pair_sides::{Peer, peers};
 
 /// (g − a_w)·(r_w − r_i) for wall particle `pair.j` of solid `owner`: the pressure of the
 /// wall's mirrored state exceeds p_i by ρ_i times this (the hydrostatic and inertial head between
@@ -88,56 +47,10 @@ pub(super) fn solve_pair<const D: usize, S: PairStates<D>>(
 ) -> (Interface, Vect<D>, f32) {
     let other = &peers[pair.j as usize];
     let wall = other.is_wall();
-    // The fluid side of a wall pair enters with its own pressure, tension included: a wall is the
-    // mirror image of the fluid, and a mirror image of liquid in tension pulls. Entering with
-    // p_i⁺ (walls never pull) keeps thin layers off the faces but makes the wall a one-sided
-    // force that the classic scheme, with no Riemann dissipation, turns into energy
-    // (docs/decisions.md). Where a scene wants no tension it names `PressureFloor`, which
-    // removes it on both sides.
-    // `head`: the static part of p_L − p_R, which `PressureJump::Dynamic` leaves out of u*.
-    // Between fluid particles it is the hydrostatic −ρ̄ g·e r; a wall's mirrored state is built
-    // from i's own, so its whole difference p_L − p_w is static and no pressure-driven flux
-    // crosses a wall.
-    let (v_j, p_j, rho_j, c_j, head) = if !wall {
-        let head = scheme.gravity.dot(pair.unit) * pair.r;
-        (
-            other.vel,
-            other.p,
-            other.rho,
-            other.c,
-            -0.5 * (me.rho + other.rho) * head,
-        )
-    } else {
-        let lift = wall_lift(scheme, other.owner, pair.unit, pair.r);
-        let p_w = match scheme.riemann.wall_pressure {
-            WallPressure::Clamped => me.p.max(0.0) + me.rho * lift.max(0.0),
-            WallPressure::Extrapolated => (me.p + me.rho * lift).max(0.0),
-        };
-        // Mirror the velocity relative to the wall across the wall's face: v_w = v_i − 2((v_i −
-        // u_w)·n)n. Only the normal part reverses; mirroring the tangential part too (v_w =
-        // 2u_w − v_i) would give every diagonal wall pair a velocity jump from flow *along* the
-        // wall, and the dissipation of that jump is a drag on the front (docs/decisions.md).
-        // No-slip stays with the viscous term (src/core/viscosity.rs).
-        let n = normals[pair.j as usize];
-        let v_w = if n == Vect::ZERO {
-            other.vel * 2.0 - me.vel
-        } else {
-            me.vel - n * (2.0 * (me.vel - other.vel).dot(n))
-        };
-        (v_w, p_w, me.rho, me.c, me.p - p_w)
-    };
-    let left = SideState {
-        rho: me.rho,
-        p: me.p,
-        c: me.c,
-        u: me.vel.dot(pair.unit),
-    };
-    let right = SideState {
-        rho: rho_j,
-        p: p_j,
-        c: c_j,
-        u: v_j.dot(pair.unit),
-    };
+    let own = Own::of(me);
+    let unit = &pair.unit.0;
+    let (left, right, v_j, head) =
+        pair_sides(scheme, &own, other, || normals[pair.j as usize], pair.r, unit);
     // A pair across the phase interface of a two-phase run takes the two-impedance solution;
     // every other pair (all of them in a single-phase run) the scheme's own.
     let star = if !wall && other.owner != me.owner {
@@ -154,12 +67,11 @@ pub(super) fn solve_pair<const D: usize, S: PairStates<D>>(
         } else {
             scheme
                 .pair_scheme
-            .solve(&scheme.riemann.for_pair(wall), &left, &right, pair.r, h, head)
+                .solve(&scheme.riemann.for_pair(wall), &left, &right, pair.r, h, head)
         }
     };
-    // v* = u* e + the mean tangential velocity, so v_i − v* = ½(v_i − v_j) + (½(U_L+U_R) − u*) e.
-    let rel = (me.vel - v_j) * 0.5 + pair.unit * (0.5 * (left.u + right.u) - star.u_star);
-    (star, rel, other.vol)
+    let rel = relative_velocity(&own, &v_j, unit, &left, &right, star.u_star);
+    (star, Vect(rel), other.vol)
 }
 
 /// Runs `rate(i, me, pairs)` for every fluid particle in parallel into `out` (zero for boundary
@@ -280,6 +192,9 @@ pub fn momentum_rates<const D: usize>(
     if let Some(g) = gradients_for(&pass.peers, list, scheme) {
         return momentum_reconstructed(&pass, &mut parts.acc, list, &g);
     }
+    if list.groups.is_built() {
+        return momentum_lanes(&mut parts.acc, &pass.peers, &parts.normal, list, scheme);
+    }
     gather(&mut parts.acc, &pass.peers, list, Vect::ZERO, #[inline(always)] |i, me, pairs| {
         pass.acceleration(&OwnStates, i, me, pairs, |_| 1.0, |star| star.p_star)
     })
@@ -359,6 +274,9 @@ pub fn continuity_rates<const D: usize>(
     scheme: &Scheme<D>,
 ) -> u64 {
     let peers = peers(parts);
+    if list.groups.is_built() {
+        return continuity_lanes(&mut parts.drho, &parts.correction, &peers, &parts.normal, list, scheme);
+    }
     match gradients_for(&peers, list, scheme) {
         None => continuity_with(parts, list, scheme, &peers, &OwnStates),
         Some(g) => continuity_reconstructed(parts, list, scheme, &peers, &g),

@@ -6,6 +6,7 @@
 //! Z is the acoustic impedance; Z̃ the dissipation impedance, equal to Z (full) or, with the
 //! limiter, ρ̄·min(η·max(U_L − U_R, 0), c̄), which vanishes for separating pairs.
 
+use super::lanes::Real;
 use super::reconstruction::Reconstruction;
 use serde::{Deserialize, Serialize};
 
@@ -103,62 +104,61 @@ pub enum PairScheme {
 
 impl PairScheme {
     /// The interface state of a pair at distance `r` for smoothing length `h`; `head` is the
-    /// hydrostatic part of p_L − p_R (see [`PressureJump`]).
+    /// hydrostatic part of p_L − p_R (see [`PressureJump`]). Over `f32` or eight lanes
+    /// (src/core/lanes.rs), the same operations either way.
     #[inline(always)]
-    pub fn solve(
+    pub fn solve<T: Real>(
         &self,
         riemann: &RiemannOptions,
-        l: &SideState,
-        r: &SideState,
-        dist: f32,
-        h: f32,
-        head: f32,
-    ) -> Interface {
+        l: &SideState<T>,
+        r: &SideState<T>,
+        dist: T,
+        h: T,
+        head: T,
+    ) -> Interface<T> {
+        let k = T::splat;
         match *self {
             PairScheme::Riemann => riemann.solve_with_head(l, r, head),
             PairScheme::Classic { alpha } => {
                 // v_ij·r_ij = −r (U_L − U_R) with r_ij = r_i − r_j = −r e.
                 let vr = -dist * (l.u - r.u);
-                let p_av = if vr < 0.0 {
-                    let mu = h * vr / (dist * dist + 0.01 * h * h);
-                    let rho_bar = 0.5 * (l.rho + r.rho);
-                    let pi = -alpha * 0.5 * (l.c + r.c) * mu / rho_bar;
-                    // −m_j Π ∇W written as the −(2/ρ_i) V_j p ∇W of the momentum equation.
-                    0.5 * l.rho * r.rho * pi
-                } else {
-                    0.0
-                };
+                let mu = h * vr / (dist * dist + k(0.01) * h * h);
+                let rho_bar = k(0.5) * (l.rho + r.rho);
+                let pi = -k(alpha) * k(0.5) * (l.c + r.c) * mu / rho_bar;
+                // −m_j Π ∇W written as the −(2/ρ_i) V_j p ∇W of the momentum equation; only
+                // approaching pairs (vr < 0) carry it.
+                let p_av = T::select(vr.lt(k(0.0)), k(0.5) * l.rho * r.rho * pi, k(0.0));
                 Interface {
-                    u_star: 0.5 * (l.u + r.u),
-                    p_star: 0.5 * (l.p + r.p) + p_av,
+                    u_star: k(0.5) * (l.u + r.u),
+                    p_star: k(0.5) * (l.p + r.p) + p_av,
                 }
             }
         }
     }
 }
 
-/// One side of a pair problem, already projected on e.
+/// One side of a pair problem, already projected on e (of one pair, or of eight side by side).
 #[derive(Clone, Copy, Debug)]
-pub struct SideState {
-    pub rho: f32,
-    pub p: f32,
-    pub c: f32,
+pub struct SideState<T = f32> {
+    pub rho: T,
+    pub p: T,
+    pub c: T,
     /// Normal velocity v·e.
-    pub u: f32,
+    pub u: T,
 }
 
 /// Interface velocity u* and pressure p*.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Interface {
-    pub u_star: f32,
-    pub p_star: f32,
+pub struct Interface<T = f32> {
+    pub u_star: T,
+    pub p_star: T,
 }
 
 impl RiemannOptions {
     #[inline(always)]
-    pub fn impedance(&self, l: &SideState, r: &SideState) -> f32 {
+    pub fn impedance<T: Real>(&self, l: &SideState<T>, r: &SideState<T>) -> T {
         match self.impedance {
-            Impedance::MeanDensitySoundSpeed => 0.25 * (l.rho + r.rho) * (l.c + r.c),
+            Impedance::MeanDensitySoundSpeed => T::splat(0.25) * (l.rho + r.rho) * (l.c + r.c),
             Impedance::Roe => {
                 let (sl, sr) = (l.rho.sqrt(), r.rho.sqrt());
                 (r.c * r.rho * sr + l.c * l.rho * sl) / (sr + sl)
@@ -191,7 +191,13 @@ impl RiemannOptions {
     /// Solves the pair problem, with `head` the hydrostatic part of p_L − p_R, which
     /// [`PressureJump::Dynamic`] leaves out of u*.
     #[inline(always)]
-    pub fn solve_with_head(&self, l: &SideState, r: &SideState, head: f32) -> Interface {
+    pub fn solve_with_head<T: Real>(
+        &self,
+        l: &SideState<T>,
+        r: &SideState<T>,
+        head: T,
+    ) -> Interface<T> {
+        let k = T::splat;
         let z = self.impedance(l, r);
         let jump = match self.pressure_jump {
             PressureJump::Total => l.p - r.p,
@@ -201,14 +207,14 @@ impl RiemannOptions {
         let z_diss = match self.dissipation {
             Dissipation::Full => z,
             Dissipation::LowDissipation { eta } => {
-                let rho_bar = 0.5 * (l.rho + r.rho);
-                let c_bar = 0.5 * (l.c + r.c);
-                rho_bar * (eta * du.max(0.0)).min(c_bar)
+                let rho_bar = k(0.5) * (l.rho + r.rho);
+                let c_bar = k(0.5) * (l.c + r.c);
+                rho_bar * (k(eta) * du.max(k(0.0))).min(c_bar)
             }
         };
         Interface {
-            u_star: 0.5 * (l.u + r.u) + jump / (2.0 * z),
-            p_star: 0.5 * (l.p + r.p) + 0.5 * z_diss * du,
+            u_star: k(0.5) * (l.u + r.u) + jump / (k(2.0) * z),
+            p_star: k(0.5) * (l.p + r.p) + k(0.5) * z_diss * du,
         }
     }
 }

@@ -1,35 +1,69 @@
-//! The wider instruction set, chosen at run time: a hot loop wrapped in [`run`] is compiled a
-//! second time with AVX2 and FMA enabled and runs that way on a CPU that has them. The compiler
-//! never fuses a multiply and an add (Rust's float semantics forbid it), and every operation is
-//! a correctly rounded IEEE one in either form, so both give the same bits; `SLUICE_PORTABLE=1`
-//! forces the baseline form (tests/simd_paths.rs runs a scene both ways and compares the state
-//! hashes).
+//! The wider instruction sets, chosen at run time: a hot loop wrapped in [`run`] is compiled
+//! twice more, with AVX2 and FMA and with AVX-512 besides, and runs in the widest form this CPU
+//! has. The compiler never fuses a multiply and an add (Rust's float semantics forbid it), and
+//! every operation is a correctly rounded IEEE one in any form, so all give the same bits.
+//! `SLUICE_PORTABLE=1` forces the baseline form (and with it the list pair loops, not the lane
+//! ones of src/core/lane_rates.rs), `SLUICE_AVX2=1` caps the choice at AVX2; tests/simd_paths.rs
+//! runs scenes each way and compares the state hashes.
 
-/// Whether [`run`] takes the wide form: AVX2 and FMA on this CPU, and `SLUICE_PORTABLE` not set
-/// (or `0`).
-pub fn wide_path() -> bool {
-    static WIDE: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
-    *WIDE.get_or_init(|| {
-        let off = std::env::var_os("SLUICE_PORTABLE").is_some_and(|v| v != "0");
+/// The instruction set [`run`] takes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Form {
+    Baseline,
+    Avx2,
+    Avx512,
+}
+
+impl Form {
+    /// As `summary.json`'s `pair_loops` names it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Form::Baseline => "baseline",
+            Form::Avx2 => "avx2+fma",
+            Form::Avx512 => "avx512",
+        }
+    }
+}
+
+/// The widest form this CPU has, less what `SLUICE_PORTABLE` / `SLUICE_AVX2` rule out.
+pub fn form() -> Form {
+    static FORM: std::sync::OnceLock<Form> = std::sync::OnceLock::new();
+    *FORM.get_or_init(|| {
+        let set = |name: &str| std::env::var_os(name).is_some_and(|v| v != "0");
         #[cfg(target_arch = "x86_64")]
         {
-            !off && std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma")
+            use std::is_x86_feature_detected as has;
+            if set("SLUICE_PORTABLE") || !(has!("avx2") && has!("fma")) {
+                Form::Baseline
+            } else if !set("SLUICE_AVX2") && has!("avx512f") && has!("avx512vl") {
+                Form::Avx512
+            } else {
+                Form::Avx2
+            }
         }
         #[cfg(not(target_arch = "x86_64"))]
         {
-            let _ = off;
-            false
+            let _ = set;
+            Form::Baseline
         }
     })
 }
 
-/// Runs `f`, in its AVX2 form where [`wide_path`] says so.
+/// Whether [`run`] takes a wide form (AVX2 and FMA at least).
+pub fn wide_path() -> bool {
+    form() != Form::Baseline
+}
+
+/// Runs `f`, in the form [`form`] names.
 #[inline(always)]
 pub fn run<R>(f: impl FnOnce() -> R) -> R {
     #[cfg(target_arch = "x86_64")]
-    if wide_path() {
-        // SAFETY: `wide_path` found AVX2 and FMA on this CPU.
-        return unsafe { run_avx2(f) };
+    match form() {
+        // SAFETY: `form` found AVX-512 F and VL (and AVX2, FMA) on this CPU.
+        Form::Avx512 => return unsafe { run_avx512(f) },
+        // SAFETY: `form` found AVX2 and FMA on this CPU.
+        Form::Avx2 => return unsafe { run_avx2(f) },
+        Form::Baseline => {}
     }
     f()
 }
@@ -37,5 +71,13 @@ pub fn run<R>(f: impl FnOnce() -> R) -> R {
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma,bmi1,bmi2,lzcnt,popcnt")]
 unsafe fn run_avx2<R>(f: impl FnOnce() -> R) -> R {
+    f()
+}
+
+/// The AVX-512 form: the same 256-bit lane code (src/core/lanes/x86.rs), with 32 vector
+/// registers instead of 16, so the lane loops' two pairs in flight stay in registers.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f,avx512vl,avx2,fma,bmi1,bmi2,lzcnt,popcnt")]
+unsafe fn run_avx512<R>(f: impl FnOnce() -> R) -> R {
     f()
 }

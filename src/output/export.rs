@@ -199,8 +199,9 @@ pub struct Summary {
     /// Hash of the final particle state (equal hashes: bitwise-identical runs). A split run
     /// hashes its particles in id order, so its hash is the same on any rank count.
     pub state_hash: String,
-    /// The instruction set the pair loops ran with: `avx2+fma` where the CPU has it, `baseline`
-    /// otherwise or under `SLUICE_PORTABLE=1` (the same bits either way: src/core/wide.rs).
+    /// The instruction set the pair loops ran with — `avx512` or `avx2+fma` where the CPU has
+    /// it, `baseline` otherwise or under `SLUICE_PORTABLE=1` — with `+lanes` where the momentum
+    /// and continuity loops took the lane form (src/core/lane_rates.rs). The same bits any way.
     pub pair_loops: &'static str,
     /// What ran the simulation: `device` (`cpu` or `gpu`) and, on a GPU, its `adapter`,
     /// `backend` and whether it is a `software` one (src/sim/device.rs).
@@ -316,7 +317,7 @@ pub fn summary<const D: usize>(world: &World, wall_time_s: f64) -> Summary {
             .map(|l| l.frames.len())
             .unwrap_or(0),
         state_hash: format!("{:016x}", crate::sim::state::hash_particles(p)),
-        pair_loops: if crate::core::wide::wide_path() { "avx2+fma" } else { "baseline" },
+        pair_loops: crate::core::lane_rates::pair_loops(&st.scheme),
         device: crate::sim::device::report::<D>(world),
         transfer_s: world
             .get_resource::<crate::sim::device::OnDevice<D>>()

@@ -3,7 +3,9 @@
 use super::sets::{AcousticSchedule, AgreeOnStep, CountedParticles, SubstepDt};
 use super::device::OnDevice;
 use super::state::*;
-use crate::core::grid::{build_neighbours_except, sort_by_cell, sort_by_cell_anchored};
+use crate::core::grid::{
+    build_lists_and_groups, build_neighbours_except, sort_by_cell, sort_by_cell_anchored,
+};
 use crate::core::integrate;
 use crate::core::particles::Kind;
 use crate::core::rates::{continuity_rates, momentum_rates};
@@ -116,14 +118,13 @@ pub(crate) fn rebuild_neighbours<const D: usize>(st: &mut SphState<D>) {
             unlisted[st.slot_of_id[id as usize] as usize] = true;
         }
     }
-    build_neighbours_except(
-        &st.particles,
-        &st.grid,
-        &st.scheme.kernel,
-        st.scheme.adaptive(),
-        &unlisted,
-        &mut st.neighbours,
-    );
+    // Where the pair loops run in lanes, the lists come from the same scan as their groups.
+    let (p, grid, kernel, list) = (&st.particles, &st.grid, &st.scheme.kernel, &mut st.neighbours);
+    if crate::core::lane_rates::lanes_apply(&st.scheme) {
+        build_lists_and_groups(p, grid, kernel, &unlisted, list);
+    } else {
+        build_neighbours_except(p, grid, kernel, st.scheme.adaptive(), &unlisted, list);
+    }
 }
 
 /// Bin: counting sort into cells and neighbour lists with frozen pair geometry. Under an adaptive

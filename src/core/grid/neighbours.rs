@@ -22,7 +22,7 @@ pub struct Pair<const D: usize> {
 
 /// Particles per list chunk (a power of two, so finding a particle's chunk is a shift).
 const CHUNK_BITS: usize = 9;
-const CHUNK: usize = 1 << CHUNK_BITS;
+pub(super) const CHUNK: usize = 1 << CHUNK_BITS;
 
 /// The lists of `CHUNK` consecutive particles in compressed rows.
 #[derive(Clone, Debug, Default)]
@@ -38,6 +38,10 @@ pub struct ListChunk<const D: usize> {
 #[derive(Clone, Debug, Default)]
 pub struct NeighbourList<const D: usize> {
     pub chunks: Vec<ListChunk<D>>,
+    /// The same pairs by cell group, for the lane loops (src/core/lane_rates.rs): built by
+    /// [`super::build_groups`] after the lists where those loops run, empty otherwise (and
+    /// emptied by every list build, so they never outlive their lists).
+    pub groups: super::CellGroups<D>,
 }
 
 impl<const D: usize> NeighbourList<D> {
@@ -82,6 +86,7 @@ pub fn build_neighbours_except<const D: usize>(
     unlisted: &[bool],
     list: &mut NeighbourList<D>,
 ) {
+    list.groups.clear();
     let n = particles.len();
     let support = if adaptive {
         grid.cell_size

@@ -1,0 +1,310 @@
+//! Cell groups: the fluid particles of one cell taken eight at a time, each group with the
+//! neighbours of any of its eight, so that a pair loop can solve eight particles against one
+//! neighbour per instruction (src/core/lane_rates.rs). Built beside the neighbour lists, from the
+//! same candidates in the same order and with the same test, so a lane's hits are its particle's
+//! list, pair for pair: the lane sums are the list sums bit for bit.
+
+use super::CellGrid;
+use super::neighbours::{ListChunk, NeighbourList, Pair};
+use crate::core::kernel::Kernel;
+use crate::core::lanes::{F8, LANES, M8, Real, lanes_of};
+use crate::core::particles::Particles;
+use crate::core::vector::Vect;
+use rayon::prelude::*;
+
+/// Up to eight fluid particles of one cell.
+#[derive(Clone, Copy, Debug)]
+pub struct Group {
+    /// The particles; lanes past `len` repeat the first (finite values, never counted).
+    pub lanes: [u32; LANES],
+    pub len: u8,
+    /// Bit k: lane k has a neighbour list (a run split across ranks lists no halo copy; its
+    /// rate is the empty sum's, as the list path gives it).
+    pub listed: u8,
+}
+
+impl Group {
+    /// Lanes that count: used and listed.
+    #[inline(always)]
+    pub fn live(&self) -> M8 {
+        M8::from_fn(|k| self.listed >> k & 1 == 1)
+    }
+}
+
+/// The groups of the particles `lo..hi` (a list chunk's; a cell across its edge is split).
+#[derive(Clone, Debug, Default)]
+pub struct GroupChunk {
+    pub lo: usize,
+    pub hi: usize,
+    pub groups: Vec<Group>,
+    /// `start[g]..start[g+1]` index `near` for group g.
+    pub start: Vec<u32>,
+    /// Each group's neighbours (of any of its lanes), in the lists' candidate order.
+    pub near: Vec<u32>,
+}
+
+/// Every fluid particle in exactly one group, with the positions the groups were built at (the
+/// frozen geometry of the lists, recomputed from them).
+#[derive(Clone, Debug, Default)]
+pub struct CellGroups<const D: usize> {
+    pub chunks: Vec<GroupChunk>,
+    pub pos: Vec<Vect<D>>,
+    /// The squared support the lists were built with.
+    pub support2: f32,
+}
+
+impl<const D: usize> CellGroups<D> {
+    /// Whether groups are built (for the particles of the current lists).
+    pub fn is_built(&self) -> bool {
+        !self.chunks.is_empty()
+    }
+
+    pub fn clear(&mut self) {
+        self.chunks.clear();
+        self.pos.clear();
+    }
+
+    /// Bytes held.
+    pub fn bytes(&self) -> usize {
+        self.pos.capacity() * std::mem::size_of::<Vect<D>>()
+            + self
+                .chunks
+                .iter()
+                .map(|c| {
+                    c.groups.capacity() * std::mem::size_of::<Group>()
+                        + (c.start.capacity() + c.near.capacity()) * 4
+                })
+                .sum::<usize>()
+    }
+
+    /// Splits `out` (one entry per particle) into the chunks' slices, for writing in parallel.
+    pub fn split<'a, T>(&self, mut out: &'a mut [T]) -> Vec<&'a mut [T]> {
+        let mut parts = Vec::with_capacity(self.chunks.len());
+        let mut at = 0;
+        for c in &self.chunks {
+            let (_, rest) = out.split_at_mut(c.lo - at);
+            let (mine, rest) = rest.split_at_mut(c.hi - c.lo);
+            parts.push(mine);
+            out = rest;
+            at = c.hi;
+        }
+        parts
+    }
+}
+
+/// The lanes' squared distances to `pj` and whether each is a hit of its particle's list:
+/// r² < support², r² > 0 and not itself (the list build's test, `build_neighbours_except`).
+#[inline(always)]
+pub fn lane_hits<const D: usize>(
+    pi: &[F8; D],
+    lanes: &[u32; LANES],
+    live: M8,
+    j: u32,
+    pj: Vect<D>,
+    support2: f32,
+) -> ([F8; D], F8, M8) {
+    let d: [F8; D] = lanes_of(|k| F8::splat(pj[k]) - pi[k]);
+    let mut r2 = F8::splat(0.0);
+    for dk in &d {
+        r2 = r2 + *dk * *dk;
+    }
+    let other = M8::ne_u32(lanes, j);
+    let hit = live
+        .and(other)
+        .and(r2.lt(F8::splat(support2)))
+        .and(F8::splat(0.0).lt(r2));
+    (d, r2, hit)
+}
+
+/// The lanes' positions.
+#[inline(always)]
+pub fn lane_positions<const D: usize>(pos: &[Vect<D>], lanes: &[u32; LANES]) -> [F8; D] {
+    lanes_of(|k| F8::from_fn(|l| pos[lanes[l] as usize][k]))
+}
+
+/// Builds the neighbour lists of `particles` (in `grid`'s order) and their cell groups in one
+/// scan: each group's candidates are tested in all its lanes at once, and a lane's hits, in
+/// candidate order, are its particle's list — the pairs, order and geometry (r, −dW/dr, e) of
+/// [`super::build_neighbours_except`] for a fixed smoothing length `kernel` in a closed domain
+/// (the lane loops' case; the caller checks), with the same `unlisted` marks.
+pub fn build_lists_and_groups<const D: usize>(
+    particles: &Particles<D>,
+    grid: &CellGrid<D>,
+    kernel: &Kernel,
+    unlisted: &[bool],
+    list: &mut NeighbourList<D>,
+) {
+    debug_assert!(grid.periodic.is_none());
+    let n = particles.len();
+    let support = kernel.support();
+    let support2 = support * support;
+    let groups = &mut list.groups;
+    groups.support2 = support2;
+    groups.pos.clear();
+    groups.pos.extend_from_slice(&particles.pos);
+    let nchunks = n.div_ceil(LIST_CHUNK);
+    groups.chunks.resize_with(nchunks, GroupChunk::default);
+    list.chunks.resize_with(nchunks, ListChunk::default);
+    let pos = &groups.pos;
+    groups
+        .chunks
+        .par_iter_mut()
+        .zip(list.chunks.par_iter_mut())
+        .enumerate()
+        .for_each(|(c, (chunk, pairs))| {
+            let (lo, hi) = (c * LIST_CHUNK, ((c + 1) * LIST_CHUNK).min(n));
+            let mut b = ChunkBuilder {
+                chunk,
+                pairs,
+                lanes: Default::default(),
+                next: lo,
+            };
+            b.chunk.lo = lo;
+            b.chunk.hi = hi;
+            b.chunk.groups.clear();
+            b.chunk.start.clear();
+            b.chunk.near.clear();
+            b.chunk.start.push(0);
+            b.pairs.start.clear();
+            b.pairs.pairs.clear();
+            b.pairs.start.push(0);
+            crate::core::wide::run(
+                #[inline(always)]
+                || {
+                    let mut members = Vec::with_capacity(LANES);
+                    // The cells overlapping lo..hi (a cell across a chunk edge is split).
+                    let mut cell = grid.cell_start.partition_point(|&s| s as usize <= lo) - 1;
+                    while cell < grid.cell_start.len() - 1 && (grid.cell_start[cell] as usize) < hi
+                    {
+                        let a = (grid.cell_start[cell] as usize).max(lo);
+                        let e = (grid.cell_start[cell + 1] as usize).min(hi);
+                        for i in a..e {
+                            if !particles.kind[i].is_fluid() {
+                                continue;
+                            }
+                            // A particle whose position left its bin since the sort searches
+                            // from the cell it is in now, as its list does: its own group.
+                            if grid.linear(&grid.coords(pos[i])) != cell {
+                                b.flush(&members, grid, pos, kernel, unlisted, support2);
+                                members.clear();
+                                b.flush(&[i as u32], grid, pos, kernel, unlisted, support2);
+                                continue;
+                            }
+                            members.push(i as u32);
+                            if members.len() == LANES {
+                                b.flush(&members, grid, pos, kernel, unlisted, support2);
+                                members.clear();
+                            }
+                        }
+                        b.flush(&members, grid, pos, kernel, unlisted, support2);
+                        members.clear();
+                        cell += 1;
+                    }
+                    b.skip_to(hi);
+                },
+            );
+        });
+}
+
+/// Particles per list chunk: the lists' own chunks (src/core/grid/neighbours.rs).
+const LIST_CHUNK: usize = super::neighbours::CHUNK;
+
+/// One chunk's groups and lists as they are built, in particle order.
+struct ChunkBuilder<'a, const D: usize> {
+    chunk: &'a mut GroupChunk,
+    pairs: &'a mut ListChunk<D>,
+    /// Each lane's pairs of the group being built.
+    lanes: [Vec<Pair<D>>; LANES],
+    /// The first particle whose list is not written yet.
+    next: usize,
+}
+
+impl<const D: usize> ChunkBuilder<'_, D> {
+    /// Empty lists up to (not including) particle `i`.
+    #[inline(always)]
+    fn skip_to(&mut self, i: usize) {
+        while self.next < i {
+            self.pairs.start.push(self.pairs.pairs.len() as u32);
+            self.next += 1;
+        }
+    }
+
+    /// The group of `members` (ascending, all in one cell), its candidates tested in lanes;
+    /// then the lists of its particles.
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    fn flush(
+        &mut self,
+        members: &[u32],
+        grid: &CellGrid<D>,
+        pos: &[Vect<D>],
+        kernel: &Kernel,
+        unlisted: &[bool],
+        support2: f32,
+    ) {
+        if members.is_empty() {
+            return;
+        }
+        let mut lanes = [members[0]; LANES];
+        lanes[..members.len()].copy_from_slice(members);
+        let mut listed = 0u8;
+        for (k, &i) in members.iter().enumerate() {
+            if !unlisted.get(i as usize).copied().unwrap_or(false) {
+                listed |= 1 << k;
+            }
+        }
+        let group = Group {
+            lanes,
+            len: members.len() as u8,
+            listed,
+        };
+        let live = group.live();
+        let pi = lane_positions(pos, &lanes);
+        let cell = grid.coords(pos[members[0] as usize]);
+        // The runs first, the lane tests after: a closure holding lane code is compiled out of
+        // line in the baseline instruction set, where the AVX form's operations are calls.
+        let mut runs = [(0, 0); 18];
+        let mut count = 0;
+        grid.for_each_candidate_run(cell, |run| {
+            runs[count] = (run.start, run.end);
+            count += 1;
+        });
+        for list in &mut self.lanes {
+            list.clear();
+        }
+        for &(a, b) in &runs[..count] {
+            for (k, &pj) in pos[a..b].iter().enumerate() {
+                let j = a + k;
+                let (d, r2, hit) = lane_hits(&pi, &lanes, live, j as u32, pj, support2);
+                if !hit.any() {
+                    continue;
+                }
+                self.chunk.near.push(j as u32);
+                // The scalar build's geometry: r = √r², −dW/dr, d·(1/r).
+                let r = r2.sqrt();
+                let dw = (-kernel.slope(r)).to_array();
+                let inv = F8::splat(1.0) / r;
+                let unit: [[f32; LANES]; D] = std::array::from_fn(|k| (d[k] * inv).to_array());
+                let (r, bits) = (r.to_array(), hit.bits());
+                for l in 0..members.len() {
+                    if bits >> l & 1 == 1 {
+                        self.lanes[l].push(Pair {
+                            j: j as u32,
+                            r: r[l],
+                            dw: dw[l],
+                            unit: Vect(std::array::from_fn(|k| unit[k][l])),
+                        });
+                    }
+                }
+            }
+        }
+        self.chunk.groups.push(group);
+        self.chunk.start.push(self.chunk.near.len() as u32);
+        for (l, &i) in members.iter().enumerate() {
+            self.skip_to(i as usize);
+            self.pairs.pairs.extend_from_slice(&self.lanes[l]);
+            self.pairs.start.push(self.pairs.pairs.len() as u32);
+            self.next = i as usize + 1;
+        }
+    }
+}

@@ -1,0 +1,157 @@
+//! Numbers a pair formula can be written over once: a plain `f32`, or [`F8`], eight of them side
+//! by side (eight particles solving against the same neighbour). Every operation is the same
+//! correctly rounded IEEE one in each lane as on a scalar, so a formula over `F8` gives, lane by
+//! lane, the bits it gives over `f32`. On x86-64 an `F8` is one AVX register (`x86.rs`; used only
+//! where src/core/wide.rs found AVX2, inside its AVX2 form, where the intrinsics inline); elsewhere
+//! eight floats in an array (`portable.rs`). Left to the compiler, the array form vectorised one
+//! pair loop and not the other (docs/decisions.md).
+
+#![allow(clippy::needless_range_loop)]
+
+use std::ops::{Add, Div, Mul, Neg, Sub};
+
+#[cfg(target_arch = "x86_64")]
+mod x86;
+#[cfg(target_arch = "x86_64")]
+pub use x86::{F8, M8};
+
+#[cfg(not(target_arch = "x86_64"))]
+mod portable;
+#[cfg(not(target_arch = "x86_64"))]
+pub use portable::{F8, M8};
+
+/// Arithmetic a pair formula needs. `Mask` is the per-lane outcome of a comparison.
+pub trait Real:
+    Copy
+    + Add<Output = Self>
+    + Sub<Output = Self>
+    + Mul<Output = Self>
+    + Div<Output = Self>
+    + Neg<Output = Self>
+{
+    type Mask: Copy;
+    fn splat(v: f32) -> Self;
+    fn sqrt(self) -> Self;
+    /// As `f32::max` (a NaN operand gives the other), lane by lane.
+    fn max(self, o: Self) -> Self;
+    /// As `f32::min`, lane by lane.
+    fn min(self, o: Self) -> Self;
+    fn lt(self, o: Self) -> Self::Mask;
+    fn ge(self, o: Self) -> Self::Mask;
+    /// `a` where `m` holds, else `b`; the other side's value never leaks (a NaN there is dropped).
+    fn select(m: Self::Mask, a: Self, b: Self) -> Self;
+}
+
+impl Real for f32 {
+    type Mask = bool;
+    #[inline(always)]
+    fn splat(v: f32) -> Self {
+        v
+    }
+    #[inline(always)]
+    fn sqrt(self) -> Self {
+        f32::sqrt(self)
+    }
+    #[inline(always)]
+    fn max(self, o: Self) -> Self {
+        f32::max(self, o)
+    }
+    #[inline(always)]
+    fn min(self, o: Self) -> Self {
+        f32::min(self, o)
+    }
+    #[inline(always)]
+    fn lt(self, o: Self) -> bool {
+        self < o
+    }
+    #[inline(always)]
+    fn ge(self, o: Self) -> bool {
+        self >= o
+    }
+    #[inline(always)]
+    fn select(m: bool, a: Self, b: Self) -> Self {
+        if m { a } else { b }
+    }
+}
+
+/// `[f(0), f(1), …]`, inlined always: `std::array::from_fn` and `map` are left out of line in a
+/// large loop body, and a call out of it runs in the baseline instruction set.
+#[inline(always)]
+pub fn lanes_of<T: Real, const N: usize>(mut f: impl FnMut(usize) -> T) -> [T; N] {
+    let mut a = [T::splat(0.0); N];
+    for k in 0..N {
+        a[k] = f(k);
+    }
+    a
+}
+
+/// Lanes in an [`F8`].
+pub const LANES: usize = 8;
+
+#[cfg(test)]
+mod tests {
+    //! Contract: each lane of an `F8` operation is bit for bit the scalar operation on that
+    //! lane's values, signed zeros, NaNs and infinities included (the reason a lane pass can
+    //! promise the scalar pass's bits), the values hidden from constant folding. Broken once:
+    //! `max` without its NaN blend → the NaN lanes differ.
+    use super::*;
+    use std::hint::black_box;
+
+    const VALUES: [f32; 8] = [
+        0.0,
+        -0.0,
+        1.5,
+        -2.25,
+        f32::NAN,
+        f32::INFINITY,
+        1e-40,
+        -3.0e38,
+    ];
+
+    #[test]
+    fn lanes_match_the_scalar_operations_bit_for_bit() {
+        #[cfg(target_arch = "x86_64")]
+        if !std::is_x86_feature_detected!("avx2") {
+            return;
+        }
+        let av = black_box(VALUES);
+        let a = F8::from_fn(|k| av[k]);
+        for shift in 0..LANES {
+            let bv: [f32; LANES] = black_box(std::array::from_fn(|k| VALUES[(k + shift) % LANES]));
+            let b = F8::from_fn(|k| bv[k]);
+            let same = |x: F8, f: &dyn Fn(f32, f32) -> f32| {
+                let x = x.to_array();
+                for k in 0..LANES {
+                    let want = f(black_box(av[k]), black_box(bv[k]));
+                    assert_eq!(
+                        x[k].to_bits(),
+                        want.to_bits(),
+                        "lane {k}: {} {}",
+                        av[k],
+                        bv[k]
+                    );
+                }
+            };
+            same(a + b, &|x, y| x + y);
+            same(a - b, &|x, y| x - y);
+            same(a * b, &|x, y| x * y);
+            same(a / b, &|x, y| x / y);
+            same(Real::max(a, b), &|x, y| x.max(y));
+            same(Real::min(a, b), &|x, y| x.min(y));
+            same(Real::sqrt(a), &|x, _| x.sqrt());
+            same(F8::select(a.lt(b), a, b), &|x, y| if x < y { x } else { y });
+            same(F8::select(a.ge(b), a, b), &|x, y| {
+                if x >= y { x } else { y }
+            });
+            same(-a, &|x, _| -x);
+        }
+        let ids: [u32; LANES] = black_box([3, 9, 3, 0, 7, 3, 1, 2]);
+        assert_eq!(
+            M8::ne_u32(&ids, 3).bits(),
+            0b1101_1010,
+            "lanes holding 3 are not others"
+        );
+        assert!(!M8::from_fn(|_| false).any());
+        assert!(M8::from_fn(|k| k == 7).any());
+    }
+}
