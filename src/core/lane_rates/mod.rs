@@ -60,84 +60,83 @@ struct LanePair<const D: usize> {
     vol: f32,
 }
 
-/// The pair of the group's lanes (at `pi`) with neighbour `j`, solved in every lane.
-#[inline(always)]
-#[allow(clippy::too_many_arguments)]
-fn solve_lanes<const D: usize>(
-    groups: &CellGroups<D>,
-    peers: &[Peer<D>],
-    normals: &[Vect<D>],
-    scheme: &Scheme<D>,
-    group: &Group,
+/// A group's lanes as its pairs read them: which count, where they are, their own state.
+struct GroupLanes<'g, const D: usize> {
+    group: &'g Group,
     live: M8,
-    pi: &[F8; D],
-    own: &Own<F8, D>,
-    j: u32,
-) -> LanePair<D> {
-    let h = F8::splat(scheme.kernel.h);
-    let (d, r2, hit) = lane_hits(
-        pi,
-        &group.lanes,
-        live,
-        j,
-        groups.pos[j as usize],
-        groups.support2,
-    );
-    // The list build's geometry: r = √r², −dW/dr, (r_j − r_i)·(1/r).
-    let r = r2.sqrt();
-    let dw = -scheme.kernel.slope(r);
-    let inv = F8::splat(1.0) / r;
-    let unit: [F8; D] = lanes_of(|k| d[k] * inv);
-    let other = &peers[j as usize];
-    let (left, right, v_j, head) = pair_sides(scheme, own, other, || normals[j as usize], r, &unit);
-    let star = scheme.pair_scheme.solve(
-        &scheme.riemann.for_pair(other.is_wall()),
-        &left,
-        &right,
-        r,
-        h,
-        head,
-    );
-    let rel = relative_velocity(own, &v_j, &unit, &left, &right, star.u_star);
-    LanePair {
-        hit,
-        star,
-        rel,
-        dw,
-        unit,
-        vol: other.vol,
-    }
+    pi: [F8; D],
+    own: Own<F8, D>,
 }
 
-/// Calls `add` for each neighbour of `group`, in order.
-#[inline(always)]
-#[allow(clippy::too_many_arguments)]
-fn for_each_pair<const D: usize>(
-    groups: &CellGroups<D>,
-    peers: &[Peer<D>],
-    normals: &[Vect<D>],
-    scheme: &Scheme<D>,
-    group: &Group,
-    near: &[u32],
-    own: &Own<F8, D>,
-    mut add: impl FnMut(&LanePair<D>),
-) {
-    let pi = lane_positions(&groups.pos, &group.lanes);
-    let live = group.live();
-    // Two neighbours per turn: each pair's chain (square root, division, kernel, solver) is long
-    // and the two are independent, so the core overlaps them; the sums still take them in order.
-    // A neighbour of no lane adds an exact zero everywhere (a sum from +0 is never −0).
-    let mut two = near.chunks_exact(2);
-    for js in &mut two {
-        let a = solve_lanes(groups, peers, normals, scheme, group, live, &pi, own, js[0]);
-        let b = solve_lanes(groups, peers, normals, scheme, group, live, &pi, own, js[1]);
-        add(&a);
-        add(&b);
+impl<const D: usize> Inputs<'_, D> {
+    #[inline(always)]
+    fn lanes<'g>(&self, group: &'g Group) -> GroupLanes<'g, D> {
+        GroupLanes {
+            group,
+            live: group.live(),
+            pi: lane_positions(&self.groups.pos, &group.lanes),
+            own: own_lanes(self.peers, &group.lanes),
+        }
     }
-    for &j in two.remainder() {
-        add(&solve_lanes(
-            groups, peers, normals, scheme, group, live, &pi, own, j,
-        ));
+
+    /// The pair of the group's lanes with neighbour `j`, solved in every lane.
+    #[inline(always)]
+    fn solve(&self, g: &GroupLanes<D>, j: u32) -> LanePair<D> {
+        let Inputs {
+            groups,
+            peers,
+            normals,
+            scheme,
+        } = *self;
+        let (d, r2, hit) = lane_hits(
+            &g.pi,
+            &g.group.lanes,
+            g.live,
+            j,
+            groups.pos[j as usize],
+            groups.support2,
+        );
+        // The list build's geometry: r = √r², −dW/dr, (r_j − r_i)·(1/r).
+        let r = r2.sqrt();
+        let dw = -scheme.kernel.slope(r);
+        let inv = F8::splat(1.0) / r;
+        let unit: [F8; D] = lanes_of(|k| d[k] * inv);
+        let other = &peers[j as usize];
+        let own = &g.own;
+        let (left, right, v_j, head) =
+            pair_sides(scheme, own, other, || normals[j as usize], r, &unit);
+        let riemann = scheme.riemann.for_pair(other.is_wall());
+        let h = F8::splat(scheme.kernel.h);
+        let star = scheme
+            .pair_scheme
+            .solve(&riemann, &left, &right, r, h, head);
+        let rel = relative_velocity(own, &v_j, &unit, &left, &right, star.u_star);
+        LanePair {
+            hit,
+            star,
+            rel,
+            dw,
+            unit,
+            vol: other.vol,
+        }
+    }
+
+    /// Calls `add` for each neighbour in `near` of the group's lanes, in order.
+    #[inline(always)]
+    fn for_each_pair(&self, g: &GroupLanes<D>, near: &[u32], mut add: impl FnMut(&LanePair<D>)) {
+        // Two neighbours per turn: each pair's chain (square root, division, kernel, solver) is
+        // long and the two are independent, so the core overlaps them; the sums still take them
+        // in order. A neighbour of no lane adds an exact zero everywhere (a sum from +0 is never
+        // −0).
+        let mut two = near.chunks_exact(2);
+        for js in &mut two {
+            let (a, b) = (self.solve(g, js[0]), self.solve(g, js[1]));
+            add(&a);
+            add(&b);
+        }
+        for &j in two.remainder() {
+            add(&self.solve(g, j));
+        }
     }
 }
 
@@ -202,22 +201,11 @@ impl<const D: usize> LaneRate<D> for Momentum<'_, D> {
     type Out = Vect<D>;
     #[inline(always)]
     fn rate(&self, group: &Group, near: &[u32]) -> [Vect<D>; LANES] {
-        let Inputs {
-            groups,
-            peers,
-            normals,
-            scheme,
-        } = self.0;
-        let own = own_lanes(peers, &group.lanes);
+        let g = self.0.lanes(group);
         let mut force = [F8::splat(0.0); D];
-        for_each_pair(
-            groups,
-            peers,
-            normals,
-            scheme,
-            group,
+        self.0.for_each_pair(
+            &g,
             near,
-            &own,
             #[inline(always)]
             |pair| {
                 let s = pair.dw * F8::splat(pair.vol) * pair.star.p_star;
@@ -226,7 +214,7 @@ impl<const D: usize> LaneRate<D> for Momentum<'_, D> {
                 }
             },
         );
-        let f = F8::splat(-2.0 * scheme.gradient_scale) / own.rho;
+        let f = F8::splat(-2.0 * self.0.scheme.gradient_scale) / g.own.rho;
         let mut out = [Vect::ZERO; LANES];
         for k in 0..D {
             let v = (force[k] * f).to_array();
@@ -266,13 +254,7 @@ impl<const D: usize> LaneRate<D> for Continuity<'_, D> {
     type Out = f32;
     #[inline(always)]
     fn rate(&self, group: &Group, near: &[u32]) -> [f32; LANES] {
-        let Inputs {
-            groups,
-            peers,
-            normals,
-            scheme,
-        } = self.inputs;
-        let own = own_lanes(peers, &group.lanes);
+        let g = self.inputs.lanes(group);
         let at = |l: usize| &self.correction[group.lanes[l] as usize].0;
         let mut b = [[F8::splat(0.0); D]; D];
         for a in 0..D {
@@ -281,14 +263,9 @@ impl<const D: usize> LaneRate<D> for Continuity<'_, D> {
             }
         }
         let mut div = F8::splat(0.0);
-        for_each_pair(
-            groups,
-            peers,
-            normals,
-            scheme,
-            group,
+        self.inputs.for_each_pair(
+            &g,
             near,
-            &own,
             #[inline(always)]
             |pair| {
                 // B_i e, row by row from zero ([`Mat::mul_vec`]'s operations).
@@ -297,7 +274,7 @@ impl<const D: usize> LaneRate<D> for Continuity<'_, D> {
                 div = div + F8::select(pair.hit, term, F8::splat(0.0));
             },
         );
-        (F8::splat(2.0) * own.rho * div).to_array()
+        (F8::splat(2.0) * g.own.rho * div).to_array()
     }
 }
 

@@ -15,7 +15,8 @@ mod x86;
 #[cfg(target_arch = "x86_64")]
 pub use x86::{F8, M8};
 
-#[cfg(not(target_arch = "x86_64"))]
+// Compiled into the x86-64 tests too, so both forms are checked here.
+#[cfg(any(not(target_arch = "x86_64"), test))]
 mod portable;
 #[cfg(not(target_arch = "x86_64"))]
 pub use portable::{F8, M8};
@@ -92,8 +93,9 @@ pub const LANES: usize = 8;
 mod tests {
     //! Contract: each lane of an `F8` operation is bit for bit the scalar operation on that
     //! lane's values, signed zeros, NaNs and infinities included (the reason a lane pass can
-    //! promise the scalar pass's bits), the values hidden from constant folding. Broken once:
-    //! `max` without its NaN blend → the NaN lanes differ.
+    //! promise the scalar pass's bits), the values hidden from constant folding; the AVX form
+    //! and the array form (aarch64's, compiled here too). Broken once: the AVX `max` without its
+    //! NaN blend → the NaN lanes differ.
     use super::*;
     use std::hint::black_box;
 
@@ -108,50 +110,50 @@ mod tests {
         -3.0e38,
     ];
 
+    /// Runs the lane-by-lane comparison for one form of `F8`/`M8`.
+    macro_rules! compare {
+        ($f8:ty, $m8:ty) => {{
+            type F = $f8;
+            type M = $m8;
+            let av = black_box(VALUES);
+            let a = F::from_fn(|k| av[k]);
+            for shift in 0..LANES {
+                let bv: [f32; LANES] =
+                    black_box(std::array::from_fn(|k| VALUES[(k + shift) % LANES]));
+                let b = F::from_fn(|k| bv[k]);
+                let same = |x: F, f: &dyn Fn(f32, f32) -> f32| {
+                    let x = x.to_array();
+                    for k in 0..LANES {
+                        let want = f(black_box(av[k]), black_box(bv[k]));
+                        let (l, r) = (av[k], bv[k]);
+                        assert_eq!(x[k].to_bits(), want.to_bits(), "lane {k}: {l} {r}");
+                    }
+                };
+                same(a + b, &|x, y| x + y);
+                same(a - b, &|x, y| x - y);
+                same(a * b, &|x, y| x * y);
+                same(a / b, &|x, y| x / y);
+                same(Real::max(a, b), &|x, y| x.max(y));
+                same(Real::min(a, b), &|x, y| x.min(y));
+                same(Real::sqrt(a), &|x, _| x.sqrt());
+                same(F::select(a.lt(b), a, b), &|x, y| if x < y { x } else { y });
+                same(F::select(a.ge(b), a, b), &|x, y| if x >= y { x } else { y });
+                same(-a, &|x, _| -x);
+            }
+            let ids: [u32; LANES] = black_box([3, 9, 3, 0, 7, 3, 1, 2]);
+            assert_eq!(M::ne_u32(&ids, 3).bits(), 0b1101_1010, "lanes holding 3 are not others");
+            assert!(!M::from_fn(|_| false).any());
+            assert!(M::from_fn(|k| k == 7).any());
+            assert!(!M::from_fn(|k| k == 7).and(M::from_fn(|k| k < 7)).any());
+        }};
+    }
+
     #[test]
     fn lanes_match_the_scalar_operations_bit_for_bit() {
+        compare!(portable::F8, portable::M8);
         #[cfg(target_arch = "x86_64")]
-        if !std::is_x86_feature_detected!("avx2") {
-            return;
+        if std::is_x86_feature_detected!("avx2") {
+            compare!(F8, M8);
         }
-        let av = black_box(VALUES);
-        let a = F8::from_fn(|k| av[k]);
-        for shift in 0..LANES {
-            let bv: [f32; LANES] = black_box(std::array::from_fn(|k| VALUES[(k + shift) % LANES]));
-            let b = F8::from_fn(|k| bv[k]);
-            let same = |x: F8, f: &dyn Fn(f32, f32) -> f32| {
-                let x = x.to_array();
-                for k in 0..LANES {
-                    let want = f(black_box(av[k]), black_box(bv[k]));
-                    assert_eq!(
-                        x[k].to_bits(),
-                        want.to_bits(),
-                        "lane {k}: {} {}",
-                        av[k],
-                        bv[k]
-                    );
-                }
-            };
-            same(a + b, &|x, y| x + y);
-            same(a - b, &|x, y| x - y);
-            same(a * b, &|x, y| x * y);
-            same(a / b, &|x, y| x / y);
-            same(Real::max(a, b), &|x, y| x.max(y));
-            same(Real::min(a, b), &|x, y| x.min(y));
-            same(Real::sqrt(a), &|x, _| x.sqrt());
-            same(F8::select(a.lt(b), a, b), &|x, y| if x < y { x } else { y });
-            same(F8::select(a.ge(b), a, b), &|x, y| {
-                if x >= y { x } else { y }
-            });
-            same(-a, &|x, _| -x);
-        }
-        let ids: [u32; LANES] = black_box([3, 9, 3, 0, 7, 3, 1, 2]);
-        assert_eq!(
-            M8::ne_u32(&ids, 3).bits(),
-            0b1101_1010,
-            "lanes holding 3 are not others"
-        );
-        assert!(!M8::from_fn(|_| false).any());
-        assert!(M8::from_fn(|k| k == 7).any());
     }
 }
