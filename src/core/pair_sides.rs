@@ -56,6 +56,26 @@ pub fn peers<const D: usize>(parts: &Particles<D>) -> Vec<Peer<D>> {
         .collect()
 }
 
+/// (g − a_w)·(r_w − r_i) for a wall particle of solid `owner` at distance `r` along `e`: the
+/// pressure of the wall's mirrored state exceeds p_i by ρ_i times this (the hydrostatic and
+/// inertial head between the fluid particle and the wall particle).
+#[inline(always)]
+pub fn wall_lift<const D: usize>(scheme: &Scheme<D>, owner: u16, e: Vect<D>, r: f32) -> f32 {
+    wall_lift_of(scheme, owner, &e.0, r)
+}
+
+/// [`wall_lift`] over one pair or eight.
+#[inline(always)]
+fn wall_lift_of<T: Real, const D: usize>(scheme: &Scheme<D>, owner: u16, e: &[T; D], r: T) -> T {
+    let a_w = scheme
+        .solids
+        .get(owner as usize)
+        .map(|s| s.acceleration)
+        .unwrap_or(Vect::ZERO);
+    let g = scheme.gravity - a_w;
+    dot(&lanes_of(|d| T::splat(g[d])), e) * r
+}
+
 /// What a pair formula reads of its own particle: one particle's, or eight side by side.
 #[derive(Clone, Copy)]
 pub(super) struct Own<T, const D: usize> {
@@ -121,14 +141,7 @@ pub(super) fn pair_sides<T: Real, const D: usize>(
             k(-0.5) * (me.rho + k(other.rho)) * head,
         )
     } else {
-        // (g − a_w)·(r_w − r_i), as [`super::rates::wall_lift`].
-        let a_w = scheme
-            .solids
-            .get(other.owner as usize)
-            .map(|s| s.acceleration)
-            .unwrap_or(Vect::ZERO);
-        let g = scheme.gravity - a_w;
-        let lift = dot(&lanes_of(|d| k(g[d])), unit) * r;
+        let lift = wall_lift_of(scheme, other.owner, unit, r);
         let p_w = match scheme.riemann.wall_pressure {
             WallPressure::Clamped => me.p.max(k(0.0)) + me.rho * lift.max(k(0.0)),
             WallPressure::Extrapolated => (me.p + me.rho * lift).max(k(0.0)),

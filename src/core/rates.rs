@@ -16,20 +16,7 @@ use super::scheme::Scheme;
 use super::vector::Vect;
 use rayon::prelude::*;
 
-pub use super::pair_sides::{Peer, peers};
-
-/// (g − a_w)·(r_w − r_i) for wall particle `pair.j` of solid `owner`: the pressure of the
-/// wall's mirrored state exceeds p_i by ρ_i times this (the hydrostatic and inertial head between
-/// the fluid particle and the wall particle).
-#[inline(always)]
-pub fn wall_lift<const D: usize>(scheme: &Scheme<D>, owner: u16, e: Vect<D>, r: f32) -> f32 {
-    let a_w = scheme
-        .solids
-        .get(owner as usize)
-        .map(|s| s.acceleration)
-        .unwrap_or(Vect::ZERO);
-    (scheme.gravity - a_w).dot(e) * r
-}
+pub use super::pair_sides::{Peer, peers, wall_lift};
 
 /// Solves the pair problem of fluid particle `me` with neighbour `pair` (mirrored if a wall);
 /// returns the interface state, v_i − v*, and V_j.

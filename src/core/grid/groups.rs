@@ -64,19 +64,6 @@ impl<const D: usize> CellGroups<D> {
         self.pos.clear();
     }
 
-    /// Bytes held.
-    pub fn bytes(&self) -> usize {
-        self.pos.capacity() * std::mem::size_of::<Vect<D>>()
-            + self
-                .chunks
-                .iter()
-                .map(|c| {
-                    c.groups.capacity() * std::mem::size_of::<Group>()
-                        + (c.start.capacity() + c.near.capacity()) * 4
-                })
-                .sum::<usize>()
-    }
-
     /// Splits `out` (one entry per particle) into the chunks' slices, for writing in parallel.
     pub fn split<'a, T>(&self, mut out: &'a mut [T]) -> Vec<&'a mut [T]> {
         let mut parts = Vec::with_capacity(self.chunks.len());
