@@ -150,7 +150,7 @@ impl<const D: usize> Simulation for Core<D> {
         };
         crate::core::roughness::roughness(
             &st.particles,
-            &st.neighbours,
+            &crate::sim::binning::lists_with_records(st),
             &st.scheme.kernel,
             (0.5 * full) as usize,
         )

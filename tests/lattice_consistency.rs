@@ -113,7 +113,7 @@ fn check_correction<const D: usize>(jitter: f32) {
     let k = Kernel::new(KernelKind::CubicSpline, D, 1.3 * DX);
     let mut p = lattice::<D>(n, jitter);
     let list = lists(&mut p, &k);
-    update_correction(&mut p, &list);
+    update_correction(&mut p, &list, &k);
     let a: Vect<D> = Vect::from_slice(&[3.0, -2.0, 0.5]);
     let f = |x: Vect<D>| a.dot(x) + 1.5;
     let mut worst = 0.0f32;

@@ -1,7 +1,10 @@
 //! Kernel gradient correction (renormalisation): B_i = (Σ_j V_j (r_j − r_i) ⊗ ∇_i W_ij)⁻¹,
 //! blended toward the identity where the neighbourhood is truncated (free surface, spray).
 
-use super::grid::NeighbourList;
+use super::grid::{CellGroups, Group, Near, NeighbourList};
+use super::kernel::Kernel;
+use super::lane_rates::{GroupAt, LaneRate, run_groups, two_per_turn};
+use super::lanes::{F8, LANES, Real};
 use super::particles::Particles;
 use super::vector::Mat;
 use rayon::prelude::*;
@@ -46,9 +49,73 @@ pub fn blended_inverse<const D: usize>(m: &Mat<D>) -> Mat<D> {
     }
 }
 
+/// [`moment_matrix`] of eight particles in lanes (src/core/lane_rates/), then each one's B:
+/// the list loop's operations in its order, so the same bits.
+struct MomentLanes<'a, const D: usize> {
+    parts: &'a Particles<D>,
+    groups: &'a CellGroups<D>,
+    kernel: &'a Kernel,
+}
+
+impl<const D: usize> LaneRate<D> for MomentLanes<'_, D> {
+    type Out = Mat<D>;
+    #[inline(always)]
+    #[allow(clippy::needless_range_loop)]
+    fn rate(&self, group: &Group, near: Near) -> [Mat<D>; LANES] {
+        let parts = self.parts;
+        let at = GroupAt::new(self.groups, group);
+        let zero = F8::splat(0.0);
+        let mut m = [[zero; D]; D];
+        two_per_turn(
+            near,
+            #[inline(always)]
+            |j, hits| at.neighbour(self.groups, self.kernel, j, hits),
+            #[inline(always)]
+            |n| {
+                let j = n.j as usize;
+                let s = F8::splat(parts.mass[j] / parts.rho[j]) * n.r * n.dw;
+                for a in 0..D {
+                    for b in 0..D {
+                        let term = n.unit[a] * n.unit[b] * s;
+                        m[a][b] = m[a][b] + F8::select(n.hit, term, zero);
+                    }
+                }
+            },
+        );
+        let mut out = [Mat::ZERO; LANES];
+        for a in 0..D {
+            for b in 0..D {
+                let v = m[a][b].to_array();
+                for l in 0..LANES {
+                    out[l].0[a][b] = v[l];
+                }
+            }
+        }
+        for o in &mut out {
+            *o = blended_inverse(o);
+        }
+        out
+    }
+}
+
 /// Refreshes B_i for every fluid particle (once per advection step). Returns pair evaluations.
-pub fn update_correction<const D: usize>(parts: &mut Particles<D>, list: &NeighbourList<D>) -> u64 {
+pub fn update_correction<const D: usize>(
+    parts: &mut Particles<D>,
+    list: &NeighbourList<D>,
+    kernel: &Kernel,
+) -> u64 {
     let mut out = std::mem::take(&mut parts.correction);
+    if list.groups.is_built() {
+        let groups = &list.groups;
+        let pass = MomentLanes {
+            parts,
+            groups,
+            kernel,
+        };
+        run_groups(&mut out, Some(Mat::IDENTITY), groups, &pass);
+        parts.correction = out;
+        return list.pair_count() as u64;
+    }
     {
         let parts = &*parts;
         out.par_iter_mut()

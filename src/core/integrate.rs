@@ -7,7 +7,7 @@
 //! energy without bound.
 
 use super::eos::Eos;
-use super::particles::Particles;
+use super::particles::{Kind, Particles};
 use super::scheme::Scheme;
 use super::vector::Vect;
 use rayon::prelude::*;
@@ -105,25 +105,47 @@ pub fn max_speed<const D: usize>(parts: &Particles<D>) -> f32 {
         .reduce(|| 0.0f32, f32::max)
 }
 
-/// Density update ρ += dt·dρ/dt (fluid only): the half steps around the velocity kick.
-pub fn kick_density<const D: usize>(parts: &mut Particles<D>, dt: f32) {
+/// ρ += dt·dρ/dt, then p and c (fluid only): the half kick before the momentum pass, one sweep.
+pub fn kick_density_and_pressure<const D: usize>(
+    parts: &mut Particles<D>,
+    scheme: &Scheme<D>,
+    dt: f32,
+) {
     let Particles {
-        rho, drho, kind, ..
+        rho,
+        drho,
+        energy: e,
+        pressure,
+        c,
+        kind,
+        ..
     } = parts;
     rho.par_iter_mut()
-        .zip(drho.par_iter())
-        .zip(kind.par_iter())
+        .zip(pressure.par_iter_mut())
+        .zip(c.par_iter_mut())
+        .enumerate()
         .with_min_len(1024)
-        .for_each(|((r, d), k)| {
-            if k.is_fluid() {
-                *r += d * dt;
+        .for_each(|(i, ((r, p), c))| {
+            if kind[i].is_fluid() {
+                *r += drho[i] * dt;
+                (*p, *c) = state_of(scheme, kind[i], *r, e[i]);
             }
         });
 }
 
-/// Velocity (and internal energy) update: v += dt(a + a_prior), e += dt·de/dt, fluid only.
-pub fn kick_velocity<const D: usize>(parts: &mut Particles<D>, dt: f32) {
+/// p and c of a fluid particle from ρ (and e) through its phase's equation of state.
+#[inline(always)]
+fn state_of<const D: usize>(scheme: &Scheme<D>, kind: Kind, rho: f32, e: f32) -> (f32, f32) {
+    let eos = scheme.eos_of(kind);
+    let p = eos.pressure(rho, e);
+    (p, eos.sound_speed(rho, p))
+}
+
+/// v += dt(a + a_prior), e += dt·de/dt (fluid only), then x += drift·v for every particle
+/// (boundary particles carry their solid's velocity): the kick and the half drift, one sweep.
+pub fn kick_velocity_and_drift<const D: usize>(parts: &mut Particles<D>, dt: f32, drift: f32) {
     let Particles {
+        pos,
         vel,
         energy: e,
         acc,
@@ -134,23 +156,39 @@ pub fn kick_velocity<const D: usize>(parts: &mut Particles<D>, dt: f32) {
     } = parts;
     vel.par_iter_mut()
         .zip(e.par_iter_mut())
+        .zip(pos.par_iter_mut())
         .enumerate()
         .with_min_len(1024)
-        .for_each(|(i, (v, en))| {
+        .for_each(|(i, ((v, en), x))| {
             if kind[i].is_fluid() {
                 *v += (acc[i] + acc_prior[i]) * dt;
                 *en += de[i] * dt;
             }
+            *x += *v * drift;
         });
 }
 
-/// Drift: x += dt·v for every particle (boundary particles carry their solid's velocity).
-pub fn drift<const D: usize>(parts: &mut Particles<D>, dt: f32) {
-    let Particles { pos, vel, .. } = parts;
-    pos.par_iter_mut()
-        .zip(vel.par_iter())
+/// ρ += dt·dρ/dt (fluid only), then x += drift·v for every particle: the last half kick and
+/// half drift, one sweep.
+pub fn kick_density_and_drift<const D: usize>(parts: &mut Particles<D>, dt: f32, drift: f32) {
+    let Particles {
+        pos,
+        vel,
+        rho,
+        drho,
+        kind,
+        ..
+    } = parts;
+    rho.par_iter_mut()
+        .zip(pos.par_iter_mut())
+        .enumerate()
         .with_min_len(1024)
-        .for_each(|(x, v)| *x += *v * dt);
+        .for_each(|(i, (r, x))| {
+            if kind[i].is_fluid() {
+                *r += drho[i] * dt;
+            }
+            *x += vel[i] * drift;
+        });
 }
 
 /// Adds a uniform body force (gravity) to the pressure acceleration of fluid particles.
@@ -183,9 +221,7 @@ pub fn update_pressure<const D: usize>(parts: &mut Particles<D>, scheme: &Scheme
         .with_min_len(1024)
         .for_each(|(i, (p, c))| {
             if kind[i].is_fluid() {
-                let eos = scheme.eos_of(kind[i]);
-                *p = eos.pressure(rho[i], e[i]);
-                *c = eos.sound_speed(rho[i], *p);
+                (*p, *c) = state_of(scheme, kind[i], rho[i], e[i]);
             }
         });
 }

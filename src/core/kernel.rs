@@ -86,31 +86,32 @@ impl Kernel {
     /// W(r).
     #[inline]
     pub fn value(&self, r: f32) -> f32 {
-        let q = r * self.inv_h;
+        self.value_of(r)
+    }
+
+    /// W(r) over one distance or eight side by side, the pieces selected as in [`Self::slope`].
+    #[inline(always)]
+    pub fn value_of<T: Real>(&self, r: T) -> T {
+        let k = T::splat;
+        let q = r * k(self.inv_h);
         match self.kind {
             KernelKind::CubicSpline => {
-                let w = if q < 1.0 {
-                    2.0 / 3.0 - q * q + 0.5 * q * q * q
-                } else if q < 2.0 {
-                    let t = 2.0 - q;
-                    t * t * t / 6.0
-                } else {
-                    0.0
-                };
-                self.alpha * w
+                let inner = k(2.0 / 3.0) - q * q + k(0.5) * q * q * q;
+                let t = k(2.0) - q;
+                let outer = t * t * t / k(6.0);
+                let w = T::select(q.lt(k(1.0)), inner, T::select(q.lt(k(2.0)), outer, k(0.0)));
+                k(self.alpha) * w
             }
             KernelKind::WendlandC2 => {
-                if q >= 2.0 {
-                    return 0.0;
-                }
-                let t = 1.0 - 0.5 * q;
-                if self.one_d {
+                let t = k(1.0) - k(0.5) * q;
+                let w = if self.one_d {
                     // 1D: (1 - q/2)^3 (1.5 q + 1)
-                    self.alpha * t * t * t * (1.5 * q + 1.0)
+                    k(self.alpha) * t * t * t * (k(1.5) * q + k(1.0))
                 } else {
                     // 2D/3D: (1 - q/2)^4 (2 q + 1)
-                    self.alpha * t * t * t * t * (2.0 * q + 1.0)
-                }
+                    k(self.alpha) * t * t * t * t * (k(2.0) * q + k(1.0))
+                };
+                T::select(q.ge(k(2.0)), k(0.0), w)
             }
         }
     }

@@ -66,7 +66,7 @@ pub fn wall_lift<const D: usize>(scheme: &Scheme<D>, owner: u16, e: Vect<D>, r: 
 
 /// [`wall_lift`] over one pair or eight.
 #[inline(always)]
-fn wall_lift_of<T: Real, const D: usize>(scheme: &Scheme<D>, owner: u16, e: &[T; D], r: T) -> T {
+pub(crate) fn wall_lift_of<T: Real, const D: usize>(scheme: &Scheme<D>, owner: u16, e: &[T; D], r: T) -> T {
     let a_w = scheme
         .solids
         .get(owner as usize)

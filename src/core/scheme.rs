@@ -83,6 +83,10 @@ pub struct Scheme<const D: usize> {
     pub turbulence: Option<TurbulenceModel>,
     /// The second phase when the scene names `Air` (src/core/phases.rs).
     pub air: Option<AirPhase>,
+    /// Whether a pass of the run reads the neighbour lists' pair records where the lane loops
+    /// run: an effect with no lane form (`ParticleShifting`, `EnergyEquation`, `Turbulence`).
+    /// Otherwise only cell groups are built there (src/core/grid/groups.rs).
+    pub pair_records: bool,
 }
 
 impl<const D: usize> Scheme<D> {
@@ -122,6 +126,7 @@ impl<const D: usize> Scheme<D> {
             adaptive_eta: None,
             turbulence: None,
             air: None,
+            pair_records: true,
         }
     }
 }

@@ -3,7 +3,10 @@
 //! produces tension; gases take ρ_sum itself, which conserves mass exactly across shocks, where
 //! integrating the continuity equation drifts from the particles' actual spacing.
 
-use super::grid::NeighbourList;
+use super::grid::{CellGroups, Group, Near, NeighbourList};
+use super::lane_rates::{GroupAt, LaneRate, run_groups, two_per_turn};
+use super::lanes::{F8, LANES, Real};
+use super::pair_sides::wall_lift_of;
 use super::particles::{Kind, Particles};
 use super::rates::wall_lift;
 use super::riemann::WallPressure;
@@ -34,6 +37,20 @@ pub fn reinitialise_density<const D: usize>(
         scheme.eos.rho0
     };
     let clamped = scheme.riemann.wall_pressure == WallPressure::Clamped;
+    if list.groups.is_built() {
+        let groups = &list.groups;
+        let mut rho = parts.rho.clone();
+        let pass = SummationLanes {
+            parts,
+            groups,
+            scheme,
+            floor,
+            clamped,
+        };
+        run_groups(&mut rho, None, groups, &pass);
+        parts.rho = rho;
+        return list.pair_count() as u64;
+    }
     let old = &parts.rho;
     let (mass, kind, c) = (&parts.mass, &parts.kind, &parts.c);
     let rho: Vec<f32> = (0..parts.len())
@@ -68,6 +85,56 @@ pub fn reinitialise_density<const D: usize>(
         .collect();
     parts.rho = rho;
     list.pair_count() as u64
+}
+
+/// [`reinitialise_density`] in lanes (src/core/lane_rates/), one phase: the list loop's
+/// operations in its order, so the same bits.
+struct SummationLanes<'a, const D: usize> {
+    parts: &'a Particles<D>,
+    groups: &'a CellGroups<D>,
+    scheme: &'a Scheme<D>,
+    floor: f32,
+    clamped: bool,
+}
+
+impl<const D: usize> LaneRate<D> for SummationLanes<'_, D> {
+    type Out = f32;
+    #[inline(always)]
+    fn rate(&self, group: &Group, near: Near) -> [f32; LANES] {
+        let (parts, scheme, k) = (self.parts, self.scheme, F8::splat);
+        let kernel = &scheme.kernel;
+        let at = GroupAt::new(self.groups, group);
+        let w0 = kernel.value(0.0);
+        let (mass, old, c) = (&parts.mass, &parts.rho, &parts.c);
+        let c_i = at.load(|i| c[i]);
+        let inv_c2 = k(1.0) / (c_i * c_i);
+        let (mass_i, old_i) = (at.load(|i| mass[i]), at.load(|i| old[i]));
+        let mut sum = mass_i * k(w0);
+        let mut wall_weight = k(0.0);
+        two_per_turn(
+            near,
+            #[inline(always)]
+            |j, hits| at.neighbour(self.groups, kernel, j, hits),
+            #[inline(always)]
+            |n| {
+                let j = n.j as usize;
+                let w = kernel.value_of(n.r);
+                match parts.kind[j] {
+                    Kind::Fluid => sum = sum + F8::select(n.hit, k(mass[j]) * w, k(0.0)),
+                    Kind::Air => {}
+                    Kind::Boundary(owner) => {
+                        let lift = wall_lift_of(scheme, owner, &n.unit, n.r);
+                        let lift = if self.clamped { lift.max(k(0.0)) } else { lift };
+                        let term = k(mass[j] / old[j]) * (k(1.0) + lift * inv_c2) * w;
+                        wall_weight = wall_weight + F8::select(n.hit, term, k(0.0));
+                    }
+                }
+            },
+        );
+        let own = mass_i / old_i * k(w0);
+        let rho = (sum / (k(self.scheme.lattice_sigma) - wall_weight).max(own)).max(k(self.floor));
+        rho.to_array()
+    }
 }
 
 /// Σ_j V_j W_ij / σ over fluid and wall neighbours and the particle itself: 1 where the support

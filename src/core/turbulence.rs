@@ -180,7 +180,7 @@ mod tests {
         let grid = sort_by_cell(&mut p, kernel.support(), None);
         let mut list = NeighbourList::default();
         build_neighbours(&p, &grid, &kernel, false, &mut list);
-        update_correction(&mut p, &list);
+        update_correction(&mut p, &list, &kernel);
         let centre = Vect([0.1, 0.1]);
         let i = (0..p.len())
             .min_by(|&a, &b| {

@@ -8,7 +8,9 @@
 //! fluid particle's own μ_i; under `Turbulence` the part of its pair term along the face takes
 //! the law of the wall's viscosity instead (`log_law_viscosity`).
 
-use super::grid::NeighbourList;
+use super::grid::{CellGroups, Group, Near, NeighbourList};
+use super::lane_rates::{GroupAt, LaneRate, run_groups, two_per_turn};
+use super::lanes::{F8, LANES, Real, lanes_of};
 use super::particles::{Kind, Particles};
 use super::scheme::{CLOSE_PAIR, Scheme, TurbulenceModel};
 use super::turbulence::wall_friction;
@@ -29,6 +31,17 @@ pub fn viscous_acceleration<const D: usize>(
     }
     let eps = CLOSE_PAIR * scheme.h();
     let mut out = std::mem::take(&mut parts.acc_prior);
+    if list.groups.is_built() && scheme.turbulence.is_none() {
+        let pass = ViscousLanes {
+            parts,
+            groups: &list.groups,
+            scheme,
+            eps,
+        };
+        run_groups(&mut out, Some(Vect::ZERO), &list.groups, &pass);
+        parts.acc_prior = out;
+        return list.pair_count() as u64;
+    }
     {
         let parts = &*parts;
         out.par_iter_mut()
@@ -92,6 +105,69 @@ pub fn viscous_acceleration<const D: usize>(
     }
     parts.acc_prior = out;
     list.pair_count() as u64
+}
+
+/// [`viscous_acceleration`] in lanes (src/core/lane_rates/), for one phase without
+/// `Turbulence` (every pair's viscosity the mean of its two, a wall's the fluid particle's own):
+/// the list loop's operations in its order, so the same bits.
+struct ViscousLanes<'a, const D: usize> {
+    parts: &'a Particles<D>,
+    groups: &'a CellGroups<D>,
+    scheme: &'a Scheme<D>,
+    eps: f32,
+}
+
+impl<const D: usize> LaneRate<D> for ViscousLanes<'_, D> {
+    type Out = Vect<D>;
+    #[inline(always)]
+    #[allow(clippy::needless_range_loop)]
+    fn rate(&self, group: &Group, near: Near) -> [Vect<D>; LANES] {
+        let (parts, scheme) = (self.parts, self.scheme);
+        let at = GroupAt::new(self.groups, group);
+        let (mu, zero) = (scheme.viscosity, F8::splat(0.0));
+        let v_i: [F8; D] = lanes_of(|k| at.load(|i| parts.vel[i][k]));
+        let rho_i = at.load(|i| parts.rho[i]);
+        let mu_i = F8::splat(scheme.viscosity_of(Kind::Fluid))
+            + rho_i * at.load(|i| parts.eddy_viscosity[i]);
+        let w_i = mu_i / F8::splat(2.0 * mu);
+        let mut sum = [zero; D];
+        two_per_turn(
+            near,
+            #[inline(always)]
+            |j, hits| at.neighbour(self.groups, &scheme.kernel, j, hits),
+            #[inline(always)]
+            |n| {
+                let j = n.j as usize;
+                let k = F8::splat(parts.volume(j)) * n.dw / (n.r + F8::splat(self.eps));
+                let v_j = parts.vel[j];
+                if let Kind::Boundary(_) = parts.kind[j] {
+                    let f = F8::splat(2.0) * w_i * k;
+                    for d in 0..D {
+                        let rel = v_i[d] - (F8::splat(v_j[d] * 2.0) - v_i[d]);
+                        sum[d] = sum[d] + F8::select(n.hit, rel * f, zero);
+                    }
+                } else {
+                    let w_j = (scheme.viscosity_of(parts.kind[j])
+                        + parts.rho[j] * parts.eddy_viscosity[j])
+                        / (2.0 * mu);
+                    let f = (w_i + F8::splat(w_j)) * k;
+                    for d in 0..D {
+                        let rel = v_i[d] - F8::splat(v_j[d]);
+                        sum[d] = sum[d] + F8::select(n.hit, rel * f, zero);
+                    }
+                }
+            },
+        );
+        let f = F8::splat(-2.0 * mu) / rho_i;
+        let mut out = [Vect::ZERO; LANES];
+        for d in 0..D {
+            let v = (sum[d] * f).to_array();
+            for l in 0..LANES {
+                out[l].0[d] = v[l];
+            }
+        }
+        out
+    }
 }
 
 /// The viscosity of fluid particle `i`'s wall pairs along the face under `Turbulence`: the one

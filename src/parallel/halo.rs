@@ -144,7 +144,7 @@ pub fn resume_owned<const D: usize>(
 /// Around owned particles only (a split): gathers the halo, sorts, lists, marks.
 pub fn regather<const D: usize>(st: &mut SphState<D>, d: &mut Decomposition) {
     gather_halo(st, d);
-    crate::sim::stages::rebuild_lists(st);
+    crate::sim::binning::rebuild_lists(st);
     mark_halo(st, d);
 }
 

@@ -92,6 +92,12 @@ pub fn scheme<const D: usize>(s: &SceneSpec, solids: &[SolidInfo<D>]) -> Scheme<
             .contains(&Effect::Turbulence)
             .then(|| TurbulenceModel::new::<D>(s.fluid.smagorinsky as f32, dr.dx, &kernel)),
         air: super::air::air_phase(s, &dr),
+        pair_records: s.effects.iter().any(|e| {
+            matches!(
+                e,
+                Effect::ParticleShifting | Effect::EnergyEquation | Effect::Turbulence
+            )
+        }),
     }
 }
 

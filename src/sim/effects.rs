@@ -306,7 +306,7 @@ fn kernel_correction<const D: usize>(
         return timers.add(Stage::Density, t0);
     }
     let st = &mut *st;
-    work.correction_pairs += update_correction(&mut st.particles, &st.neighbours);
+    work.correction_pairs += update_correction(&mut st.particles, &st.neighbours, &st.scheme.kernel);
     timers.add(Stage::Density, t0);
 }
 
@@ -382,11 +382,11 @@ fn adaptive_smoothing_length<const D: usize>(
             ));
             break;
         }
-        super::stages::rebin(st);
+        super::binning::rebin(st);
         rebins += 1;
     }
     update_pressure(&mut st.particles, &st.scheme);
-    super::stages::rebuild_neighbours(st);
+    super::binning::rebuild_neighbours(st);
     work.neighbour_pairs += st.neighbours.pair_count() as u64;
     work.reinitialisation_pairs += st.neighbours.pair_count() as u64;
     timers.add(Stage::Density, t0);

@@ -3,7 +3,7 @@
 //! particle), with the host's own cells rebuilt for its readers.
 
 use super::device::OnDevice;
-use super::stages::rebin;
+use super::binning::rebin;
 use super::state::{SimClock, SphState};
 use bevy::prelude::*;
 

@@ -3,6 +3,7 @@
 //! front ends reach it through [`crate::session`].
 
 pub mod app;
+pub mod binning;
 pub mod device;
 pub mod effect_systems;
 pub mod effects;

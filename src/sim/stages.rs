@@ -3,9 +3,7 @@
 use super::sets::{AcousticSchedule, AgreeOnStep, CountedParticles, SubstepDt};
 use super::device::OnDevice;
 use super::state::*;
-use crate::core::grid::{
-    build_lists_and_groups, build_neighbours_except, sort_by_cell, sort_by_cell_anchored,
-};
+use super::binning::{lists_with_records, rebin, rebuild_lists};
 use crate::core::integrate;
 use crate::core::particles::Kind;
 use crate::core::rates::{continuity_rates, momentum_rates};
@@ -64,37 +62,13 @@ fn disordered_start_masses<const D: usize>(scene: &SceneSpec, st: &mut SphState<
             })
         })
         .collect();
-    let SphState {
-        particles,
-        neighbours,
-        scheme,
-        ..
-    } = st;
-    crate::core::summation::match_masses_to_density(particles, neighbours, scheme, &selected);
-}
-
-/// Sort, refresh `slot_of_id`, rebuild neighbour lists. Cells hold the kernel support, or under
-/// an adaptive smoothing length the largest particle's support with room to grow.
-pub(crate) fn rebuild_lists<const D: usize>(st: &mut SphState<D>) {
-    rebin(st);
-    rebuild_neighbours(st);
-}
-
-/// Sort into cells and refresh `slot_of_id`; the neighbour lists are left to the caller.
-pub(crate) fn rebin<const D: usize>(st: &mut SphState<D>) {
-    let support = if st.scheme.adaptive() {
-        crate::core::smoothing::cell_size_for(crate::core::smoothing::largest_h(&st.particles))
-    } else {
-        st.scheme.kernel.support()
-    };
-    let periodic = st.scheme.periodic.as_ref();
-    st.grid = match st.lattice_anchor {
-        Some(anchor) => sort_by_cell_anchored(&mut st.particles, support, periodic, anchor),
-        None => sort_by_cell(&mut st.particles, support, periodic),
-    };
-    for (k, &id) in st.particles.id.iter().enumerate() {
-        st.slot_of_id[id as usize] = k as u32;
-    }
+    let list = lists_with_records(st).into_owned();
+    crate::core::summation::match_masses_to_density(
+        &mut st.particles,
+        &list,
+        &st.scheme,
+        &selected,
+    );
 }
 
 /// Runs `f` on one of the rayon pool's threads. A stage runs a dozen parallel passes; called
@@ -106,24 +80,6 @@ fn on_pool_thread<R: Send>(f: impl FnOnce() -> R + Send) -> R {
         f()
     } else {
         rayon::scope(|_| f())
-    }
-}
-
-/// Neighbour lists from the current grid and smoothing lengths.
-pub(crate) fn rebuild_neighbours<const D: usize>(st: &mut SphState<D>) {
-    let mut unlisted = vec![];
-    if !st.copies.is_empty() {
-        unlisted = vec![false; st.particles.len()];
-        for &id in &st.copies {
-            unlisted[st.slot_of_id[id as usize] as usize] = true;
-        }
-    }
-    // Where the pair loops run in lanes, the lists come from the same scan as their groups.
-    let (p, grid, kernel, list) = (&st.particles, &st.grid, &st.scheme.kernel, &mut st.neighbours);
-    if crate::core::lane_rates::lanes_apply(&st.scheme) {
-        build_lists_and_groups(p, grid, kernel, &unlisted, list);
-    } else {
-        build_neighbours_except(p, grid, kernel, st.scheme.adaptive(), &unlisted, list);
     }
 }
 
@@ -231,8 +187,7 @@ pub fn half_kick_density_and_pressure<const D: usize>(
         return dev.stages.half_kick_density_and_pressure(dt.0);
     }
     let st = &mut *st;
-    integrate::kick_density(&mut st.particles, 0.5 * dt.0);
-    integrate::update_pressure(&mut st.particles, &st.scheme);
+    integrate::kick_density_and_pressure(&mut st.particles, &st.scheme, 0.5 * dt.0);
 }
 
 /// Riemann momentum rates.
@@ -257,8 +212,7 @@ pub fn kick_velocity_half_drift<const D: usize>(
     if let Some(mut dev) = dev {
         return dev.stages.kick_velocity_half_drift(dt.0);
     }
-    integrate::kick_velocity(&mut st.particles, dt.0);
-    integrate::drift(&mut st.particles, 0.5 * dt.0);
+    integrate::kick_velocity_and_drift(&mut st.particles, dt.0, 0.5 * dt.0);
 }
 
 /// Riemann continuity rates with the new velocities.
@@ -285,8 +239,7 @@ pub fn half_kick_density_half_drift<const D: usize>(
     if let Some(mut dev) = dev {
         return dev.stages.half_kick_density_half_drift(dt.0);
     }
-    integrate::kick_density(&mut st.particles, 0.5 * dt.0);
-    integrate::drift(&mut st.particles, 0.5 * dt.0);
+    integrate::kick_density_and_drift(&mut st.particles, 0.5 * dt.0, 0.5 * dt.0);
     let (put_backs, deepest) = keep_fluid_out_of_solids(&mut st);
     clock.wall_put_backs += put_backs;
     clock.deepest_face_crossing = clock.deepest_face_crossing.max(deepest);

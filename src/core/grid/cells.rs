@@ -176,6 +176,21 @@ impl<const D: usize> CellGrid<D> {
     /// one run per row of 3 cells along x, i.e. 1, 3 or 9 runs in 1D, 2D, 3D.
     #[inline(always)]
     pub(super) fn for_each_candidate_run(&self, c: [usize; D], mut f: impl FnMut(std::ops::Range<usize>)) {
+        self.for_each_candidate_run_of_two(c, false, |run, _| f(run))
+    }
+
+    /// The candidate runs of the points in cell `c` and, with `two`, in the next cell along x
+    /// too (a closed domain along x), each run with whose candidates it holds: bit 0 the
+    /// points' of `c`, bit 1 those of the next cell. A row is split where the two cells'
+    /// candidates differ (the column before `c`, the column after the next), the rows and
+    /// columns in the same order, so each point's candidates come in its own cell's order.
+    #[inline(always)]
+    pub(super) fn for_each_candidate_run_of_two(
+        &self,
+        c: [usize; D],
+        two: bool,
+        mut f: impl FnMut(std::ops::Range<usize>, u8),
+    ) {
         let wraps = self.periodic.map(|b| b.wraps).unwrap_or([false; D]);
         // Offsets in the axes above x: 3^(D-1) combinations.
         let rows = 3usize.pow(D as u32 - 1);
@@ -196,24 +211,34 @@ impl<const D: usize> CellGrid<D> {
                 cc[k] = v as usize;
             }
             let last = self.dims[0] - 1;
-            let mut run = |x0: usize, x1: usize| {
+            let mut run = |x0: usize, x1: usize, of: u8| {
                 cc[0] = x0;
                 let a = self.cell_start[self.linear(&cc)] as usize;
                 cc[0] = x1;
                 let b = self.cell_start[self.linear(&cc) + 1] as usize;
-                f(a..b);
+                f(a..b, of);
             };
             // A row is contiguous in memory; across a periodic seam it splits in two.
+            debug_assert!(!two || (!wraps[0] && c[0] < last));
             match (wraps[0], c[0]) {
                 (true, 0) => {
-                    run(0, 1);
-                    run(last, last);
+                    run(0, 1, 1);
+                    run(last, last, 1);
                 }
                 (true, x) if x == last => {
-                    run(0, 0);
-                    run(last - 1, last);
+                    run(0, 0, 1);
+                    run(last - 1, last, 1);
                 }
-                _ => run(c[0].saturating_sub(1), (c[0] + 1).min(last)),
+                (_, x) if two => {
+                    if x > 0 {
+                        run(x - 1, x - 1, 0b01);
+                    }
+                    run(x, x + 1, 0b11);
+                    if x + 2 <= last {
+                        run(x + 2, x + 2, 0b10);
+                    }
+                }
+                (_, x) => run(x.saturating_sub(1), (x + 1).min(last), 1),
             }
         }
     }

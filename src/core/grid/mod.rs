@@ -10,7 +10,10 @@ mod neighbours;
 mod sort;
 
 pub use cells::CellGrid;
-pub use groups::{CellGroups, Group, GroupChunk, build_lists_and_groups, lane_hits, lane_positions};
+pub use groups::{
+    CellGroups, Group, GroupChunk, Near, build_lists_and_groups, lane_geometry, lane_offsets,
+    lane_positions,
+};
 pub use neighbours::{ListChunk, NeighbourList, Pair, build_neighbours, build_neighbours_except};
 pub use sort::{sort_by_cell, sort_by_cell_anchored};
 

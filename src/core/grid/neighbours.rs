@@ -38,9 +38,10 @@ pub struct ListChunk<const D: usize> {
 #[derive(Clone, Debug, Default)]
 pub struct NeighbourList<const D: usize> {
     pub chunks: Vec<ListChunk<D>>,
-    /// The same pairs by cell group, for the lane loops (src/core/lane_rates.rs): built by
-    /// [`super::build_groups`] after the lists where those loops run, empty otherwise (and
-    /// emptied by every list build, so they never outlive their lists).
+    /// The same pairs by cell group, for the lane loops (src/core/lane_rates/): built by
+    /// [`super::build_lists_and_groups`] where those loops run, with the lists or in their
+    /// place, empty otherwise (and emptied by every list build, so they never outlive their
+    /// particles' order).
     pub groups: super::CellGroups<D>,
 }
 
@@ -52,9 +53,18 @@ impl<const D: usize> NeighbourList<D> {
         &c.pairs[c.start[k] as usize..c.start[k + 1] as usize]
     }
 
-    /// Total number of stored pairs.
+    /// Total number of pairs: the stored ones, or the groups' where only groups are built.
     pub fn pair_count(&self) -> usize {
+        if self.chunks.is_empty() && self.groups.is_built() {
+            return self.groups.pair_count();
+        }
         self.chunks.iter().map(|c| c.pairs.len()).sum()
+    }
+
+    /// Whether the pair records are stored (a build of groups alone keeps none: a pass that
+    /// reads them must run in lanes, or the run must ask for them, `Scheme::pair_records`).
+    pub fn has_records(&self) -> bool {
+        !self.chunks.is_empty() || !self.groups.is_built()
     }
 }
 

@@ -4,7 +4,10 @@
 //! `build_neighbours_except`'s pair for pair, bit for bit (j, r, −dW/dr, e), and (2) the lane
 //! momentum and continuity rates equal the list loops' bit for bit, for every impedance,
 //! dissipation, wall state, pressure jump, per-wall dissipation, the classic scheme, both
-//! kernels and a lattice-normalised gradient, with random kernel corrections. Bitwise, not a
+//! kernels and a lattice-normalised gradient, with random kernel corrections; (3) a build of
+//! groups alone keeps no records, the same groups and the lists' pair count, and its lane rates
+//! are the same; (4) viscosity (random eddy viscosities), the kernel correction and density
+//! reinitialisation from groups alone equal the list loops'. Bitwise, not a
 //! tolerance: every lane operation is the scalar one (src/core/lanes/). Where this CPU has no
 //! AVX2 the lane form does not run and the test says so.
 //! Broken once each (2026-12-24): the lane continuity's B·e taken with B transposed → (2) fails
@@ -16,7 +19,10 @@ use crate::core::eos::{Eos, EquationOfState};
 use crate::core::grid::{CellGrid, build_lists_and_groups, build_neighbours_except, sort_by_cell};
 use crate::core::kernel::{Kernel, KernelKind};
 use crate::core::particles::{Kind, Particles};
+use crate::core::correction::update_correction;
 use crate::core::rates::{continuity_rates, momentum_rates};
+use crate::core::summation::reinitialise_density;
+use crate::core::viscosity::viscous_acceleration;
 use crate::core::riemann::{
     Dissipation, Impedance, PairScheme, PressureJump, RiemannOptions, WallPressure,
 };
@@ -89,6 +95,7 @@ fn cloud<const D: usize>(n: usize) -> Particles<D> {
         );
         let i = p.len() - 1;
         p.normal[i] = Vect(normal);
+        p.eddy_viscosity[i] = rng.around(2e-5, 2e-5);
         p.correction[i] = Mat(std::array::from_fn(|a| {
             std::array::from_fn(|b| if a == b { 1.0 } else { 0.0 } + rng.around(0.0, 0.05))
         }));
@@ -186,33 +193,86 @@ fn check<const D: usize>(n: usize) {
         let mut lists = NeighbourList::default();
         build_neighbours_except(&p, &grid, &scheme.kernel, false, &unlisted, &mut lists);
         let mut lanes = NeighbourList::default();
-        build_lists_and_groups(&p, &grid, &scheme.kernel, &unlisted, &mut lanes);
+        build_lists_and_groups(&p, &grid, &scheme.kernel, &unlisted, true, &mut lanes);
         assert!(lanes.groups.is_built() && !lists.groups.is_built());
         same_lists(&lists, &lanes, p.len());
-        let mut q = p.clone();
-        momentum_rates(&mut p, &lists, &scheme);
-        momentum_rates(&mut q, &lanes, &scheme);
-        continuity_rates(&mut p, &lists, &scheme);
-        continuity_rates(&mut q, &lanes, &scheme);
-        for i in 0..p.len() {
-            for d in 0..D {
+        // (3) Groups alone: the same groups, no records, the lists' pair count.
+        let mut bare = NeighbourList::default();
+        build_lists_and_groups(&p, &grid, &scheme.kernel, &unlisted, false, &mut bare);
+        assert!(!bare.has_records() && lanes.has_records() && lists.has_records());
+        assert_eq!(bare.pair_count(), lists.pair_count(), "{name}: pairs");
+        assert_eq!(lanes.pair_count(), lists.pair_count(), "{name}: pairs");
+        for (a, b) in bare.groups.chunks.iter().zip(&lanes.groups.chunks) {
+            assert_eq!((&a.near, &a.start), (&b.near, &b.start), "{name}: groups");
+        }
+        let q = p.clone();
+        for (form, list) in [("lanes", &lanes), ("groups alone", &bare)] {
+            let (mut p, mut q) = (p.clone(), q.clone());
+            momentum_rates(&mut p, &lists, &scheme);
+            momentum_rates(&mut q, list, &scheme);
+            continuity_rates(&mut p, &lists, &scheme);
+            continuity_rates(&mut q, list, &scheme);
+            for i in 0..p.len() {
+                for d in 0..D {
+                    assert_eq!(
+                        p.acc[i][d].to_bits(),
+                        q.acc[i][d].to_bits(),
+                        "{name}, {form}: dv/dt of {i}"
+                    );
+                }
                 assert_eq!(
-                    p.acc[i][d].to_bits(),
-                    q.acc[i][d].to_bits(),
-                    "{name}: dv/dt of {i}"
+                    p.drho[i].to_bits(),
+                    q.drho[i].to_bits(),
+                    "{name}, {form}: dρ/dt of {i}"
                 );
             }
-            assert_eq!(
-                p.drho[i].to_bits(),
-                q.drho[i].to_bits(),
-                "{name}: dρ/dt of {i}"
+            assert!(
+                p.acc.iter().any(|a| a.norm() > 0.0),
+                "{name}: a run with forces"
             );
         }
-        assert!(
-            p.acc.iter().any(|a| a.norm() > 0.0),
-            "{name}: a run with forces"
-        );
+        once_per_step_passes(&name, &scheme, &p, &lists, &bare);
     }
+}
+
+/// (4) Viscosity, the kernel correction and density reinitialisation from the groups alone
+/// equal their list loops' bit for bit.
+fn once_per_step_passes<const D: usize>(
+    name: &str,
+    scheme: &Scheme<D>,
+    p: &Particles<D>,
+    lists: &NeighbourList<D>,
+    bare: &NeighbourList<D>,
+) {
+    let mut scheme = scheme.clone();
+    scheme.viscosity = 0.05;
+    let (mut a, mut b) = (p.clone(), p.clone());
+    viscous_acceleration(&mut a, lists, &scheme);
+    viscous_acceleration(&mut b, bare, &scheme);
+    update_correction(&mut a, lists, &scheme.kernel);
+    update_correction(&mut b, bare, &scheme.kernel);
+    reinitialise_density(&mut a, lists, &scheme);
+    reinitialise_density(&mut b, bare, &scheme);
+    let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+    for i in 0..p.len() {
+        assert_eq!(
+            bits(&a.acc_prior[i].0),
+            bits(&b.acc_prior[i].0),
+            "{name}: viscous dv/dt of {i}"
+        );
+        for r in 0..D {
+            assert_eq!(
+                bits(&a.correction[i].0[r]),
+                bits(&b.correction[i].0[r]),
+                "{name}: B of {i}"
+            );
+        }
+        assert_eq!(a.rho[i].to_bits(), b.rho[i].to_bits(), "{name}: ρ of {i}");
+    }
+    // Not vacuous: each pass moved something away from its trivial value.
+    assert!(a.acc_prior.iter().any(|v| v.norm() > 0.0), "{name}: viscosity");
+    assert!(a.correction.iter().any(|m| *m != Mat::IDENTITY), "{name}: B");
+    assert!((0..p.len()).any(|i| a.rho[i] != p.rho[i]), "{name}: ρ");
 }
 
 #[test]

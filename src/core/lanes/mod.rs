@@ -145,6 +145,9 @@ mod tests {
             assert!(!M::from_fn(|_| false).any());
             assert!(M::from_fn(|k| k == 7).any());
             assert!(!M::from_fn(|k| k == 7).and(M::from_fn(|k| k < 7)).any());
+            for bits in 0..=u8::MAX {
+                assert_eq!(M::from_bits(black_box(bits)).bits(), bits as u32, "mask {bits:#b}");
+            }
         }};
     }
 

@@ -32,6 +32,12 @@ impl M8 {
         m
     }
 
+    /// Lane k set where bit k of `bits` is.
+    #[inline(always)]
+    pub fn from_bits(bits: u8) -> M8 {
+        M8::from_fn(|k| bits >> k & 1 == 1)
+    }
+
     /// Lanes whose id is not `j`.
     #[inline(always)]
     pub fn ne_u32(ids: &[u32; LANES], j: u32) -> M8 {

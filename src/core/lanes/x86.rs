@@ -31,6 +31,17 @@ impl M8 {
         M8(unsafe { _mm256_castsi256_ps(_mm256_loadu_si256(m.as_ptr().cast())) })
     }
 
+    /// Lane k set where bit k of `bits` is.
+    #[inline(always)]
+    pub fn from_bits(bits: u8) -> M8 {
+        // SAFETY: as above.
+        unsafe {
+            let bit = _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128);
+            let has = _mm256_and_si256(_mm256_set1_epi32(bits as i32), bit);
+            M8(_mm256_castsi256_ps(_mm256_cmpeq_epi32(has, bit)))
+        }
+    }
+
     /// Lanes whose id is not `j`.
     #[inline(always)]
     pub fn ne_u32(ids: &[u32; LANES], j: u32) -> M8 {
