@@ -446,9 +446,12 @@ fn disordered_start_masses_match_the_summation_density() {
             before.mass[i] = before.rho[i] * share;
         }
     }
-    let fill = support_fill(&before, &st.neighbours, &st.scheme);
+    // The lists with their pair records (where the state keeps cell groups alone, the ones it
+    // would have stored).
+    let lists = sluice::sim::binning::lists_with_records(&st);
+    let fill = support_fill(&before, &lists, &st.scheme);
     let mut probe = st.particles.clone();
-    reinitialise_density(&mut probe, &st.neighbours, &st.scheme);
+    reinitialise_density(&mut probe, &lists, &st.scheme);
     let (mut excess, mut kept) = (vec![], 0);
     for i in 0..st.particles.len() {
         if st.particles.kind[i] != Kind::Fluid {

@@ -47,7 +47,7 @@ fn unlisted<const D: usize>(st: &SphState<D>) -> Vec<bool> {
 /// The neighbour lists with their pair records, for a reader without a lane form (the set-up's
 /// mass matching, the roughness diagnostic): the state's own, or where it keeps only cell
 /// groups, the lists it would have stored, built from the groups' positions.
-pub(crate) fn lists_with_records<const D: usize>(st: &SphState<D>) -> Cow<'_, NeighbourList<D>> {
+pub fn lists_with_records<const D: usize>(st: &SphState<D>) -> Cow<'_, NeighbourList<D>> {
     if st.neighbours.has_records() {
         return Cow::Borrowed(&st.neighbours);
     }

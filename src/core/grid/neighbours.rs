@@ -48,7 +48,9 @@ pub struct NeighbourList<const D: usize> {
 impl<const D: usize> NeighbourList<D> {
     #[inline(always)]
     pub fn of(&self, i: usize) -> &[Pair<D>] {
-        let c = &self.chunks[i >> CHUNK_BITS];
+        let Some(c) = self.chunks.get(i >> CHUNK_BITS) else {
+            panic!("particle {i} has no list: these lists keep no pair records (`has_records`)");
+        };
         let k = i & (CHUNK - 1);
         &c.pairs[c.start[k] as usize..c.start[k + 1] as usize]
     }
