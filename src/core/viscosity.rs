@@ -9,7 +9,7 @@
 //! the law of the wall's viscosity instead (`log_law_viscosity`).
 
 use super::grid::{CellGroups, Group, Near, NeighbourList};
-use super::lane_rates::{GroupAt, LaneRate, run_groups, two_per_turn};
+use super::lane_rates::{GroupAt, LaneRate, run_groups, scaled_vects, two_per_turn};
 use super::lanes::{F8, LANES, Real, lanes_of};
 use super::particles::{Kind, Particles};
 use super::scheme::{CLOSE_PAIR, Scheme, TurbulenceModel};
@@ -158,15 +158,7 @@ impl<const D: usize> LaneRate<D> for ViscousLanes<'_, D> {
                 }
             },
         );
-        let f = F8::splat(-2.0 * mu) / rho_i;
-        let mut out = [Vect::ZERO; LANES];
-        for d in 0..D {
-            let v = (sum[d] * f).to_array();
-            for l in 0..LANES {
-                out[l].0[d] = v[l];
-            }
-        }
-        out
+        scaled_vects(&sum, F8::splat(-2.0 * mu) / rho_i)
     }
 }
 

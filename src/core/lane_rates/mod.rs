@@ -271,15 +271,21 @@ impl<const D: usize> LaneRate<D> for Momentum<'_, D> {
             },
         );
         let f = F8::splat(-2.0 * self.0.scheme.gradient_scale) / g.own.rho;
-        let mut out = [Vect::ZERO; LANES];
-        for k in 0..D {
-            let v = (force[k] * f).to_array();
-            for l in 0..LANES {
-                out[l].0[k] = v[l];
-            }
-        }
-        out
+        scaled_vects(&force, f)
     }
+}
+
+/// Each lane's vector `v·f`, the lanes taken apart into one `Vect` per particle.
+#[inline(always)]
+pub(crate) fn scaled_vects<const D: usize>(v: &[F8; D], f: F8) -> [Vect<D>; LANES] {
+    let mut out = [Vect::ZERO; LANES];
+    for k in 0..D {
+        let c = (v[k] * f).to_array();
+        for l in 0..LANES {
+            out[l].0[k] = c[l];
+        }
+    }
+    out
 }
 
 /// [`super::rates::momentum_rates`] in lanes: dv/dt = −(2·scale/ρ_i) Σ_j V_j p* dw e_ij.
