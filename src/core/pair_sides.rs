@@ -1,8 +1,8 @@
 //! What a pair loop reads of a particle ([`Peer`]), the two sides of one pair problem (a wall
 //! neighbour mirrored into its state) and the relative velocity v_i − v* of the continuity
-//! equation, written once over one pair (`f32`) or eight side by side
-//! ([`F8`](super::lanes::F8)), for the list loops (src/core/rates.rs) and the lane loops
-//! (src/core/lane_rates/) alike.
+//! equation, written once over one pair (`f32`), eight side by side
+//! ([`F8`](super::lanes::F8)) or sixteen (`F16`: eight lanes against two neighbours), for the
+//! list loops (src/core/rates.rs) and the lane loops (src/core/lane_rates/) alike.
 
 use super::lanes::{Real, lanes_of};
 use super::particles::{Kind, Particles};
@@ -73,7 +73,7 @@ pub(crate) fn wall_lift_of<T: Real, const D: usize>(scheme: &Scheme<D>, owner: u
         .map(|s| s.acceleration)
         .unwrap_or(Vect::ZERO);
     let g = scheme.gravity - a_w;
-    dot(&lanes_of(|d| T::splat(g[d])), e) * r
+    dot(&lanes_of(#[inline(always)] |d| T::splat(g[d])), e) * r
 }
 
 /// What a pair formula reads of its own particle: one particle's, or eight side by side.
@@ -107,16 +107,48 @@ pub(super) fn dot<T: Real, const D: usize>(a: &[T; D], b: &[T; D]) -> T {
     s
 }
 
-/// The two sides of the pair problem of `me` with neighbour `other` (mirrored if a wall, whose
-/// normal `normal()` gives, read only for a wall) at distance `r` along `unit`, and the right side's velocity and the
-/// static head of p_L − p_R.
+/// What a pair formula reads of its neighbour: one neighbour's values (in every lane), or with
+/// [`Turn`](super::lanes::Turn)'s `F16` two neighbours' side by side. A turn of two neighbours
+/// takes two of one kind: two fluid particles, or two boundary particles of one solid whose
+/// normals are both zero or both not.
+#[derive(Clone, Copy)]
+pub(super) struct Other<T, const D: usize> {
+    pub(super) vel: [T; D],
+    pub(super) p: T,
+    pub(super) rho: T,
+    pub(super) c: T,
+    /// A solid's boundary particle: the solid, and the wall's normal unless it is zero.
+    pub(super) wall: Option<(u16, Option<[T; D]>)>,
+}
+
+impl<const D: usize> Other<f32, D> {
+    /// Neighbour `peer`, whose wall normal `normal()` gives (read only for a wall).
+    #[inline(always)]
+    pub(super) fn of(peer: &Peer<D>, normal: impl FnOnce() -> Vect<D>) -> Self {
+        let wall = if peer.is_wall() {
+            let n = normal();
+            Some((peer.owner, if n != Vect::ZERO { Some(n.0) } else { None }))
+        } else {
+            None
+        };
+        Other {
+            vel: peer.vel.0,
+            p: peer.p,
+            rho: peer.rho,
+            c: peer.c,
+            wall,
+        }
+    }
+}
+
+/// The two sides of the pair problem of `me` with neighbour `other` (mirrored if a wall) at
+/// distance `r` along `unit`, and the right side's velocity and the static head of p_L − p_R.
 #[inline(always)]
 #[allow(clippy::type_complexity)]
 pub(super) fn pair_sides<T: Real, const D: usize>(
     scheme: &Scheme<D>,
     me: &Own<T, D>,
-    other: &Peer<D>,
-    normal: impl FnOnce() -> Vect<D>,
+    other: &Other<T, D>,
     r: T,
     unit: &[T; D],
 ) -> (SideState<T>, SideState<T>, [T; D], T) {
@@ -131,35 +163,38 @@ pub(super) fn pair_sides<T: Real, const D: usize>(
     // Between fluid particles it is the hydrostatic −ρ̄ g·e r; a wall's mirrored state is built
     // from i's own, so its whole difference p_L − p_w is static and no pressure-driven flux
     // crosses a wall.
-    let (v_j, p_j, rho_j, c_j, head) = if !other.is_wall() {
-        let head = dot(&lanes_of(|d| k(scheme.gravity[d])), unit) * r;
-        (
-            lanes_of(|d| k(other.vel[d])),
-            k(other.p),
-            k(other.rho),
-            k(other.c),
-            k(-0.5) * (me.rho + k(other.rho)) * head,
-        )
-    } else {
-        let lift = wall_lift_of(scheme, other.owner, unit, r);
-        let p_w = match scheme.riemann.wall_pressure {
-            WallPressure::Clamped => me.p.max(k(0.0)) + me.rho * lift.max(k(0.0)),
-            WallPressure::Extrapolated => (me.p + me.rho * lift).max(k(0.0)),
-        };
-        // Mirror the velocity relative to the wall across the wall's face: v_w = v_i − 2((v_i −
-        // u_w)·n)n. Only the normal part reverses; mirroring the tangential part too (v_w =
-        // 2u_w − v_i) would give every diagonal wall pair a velocity jump from flow *along* the
-        // wall, and the dissipation of that jump is a drag on the front (docs/decisions.md).
-        // No-slip stays with the viscous term (src/core/viscosity.rs).
-        let normal = normal();
-        let v_w: [T; D] = if normal == Vect::ZERO {
-            lanes_of(|d| k(other.vel[d]) * k(2.0) - me.vel[d])
-        } else {
-            let rel: [T; D] = lanes_of(|d| me.vel[d] - k(other.vel[d]));
-            let s = k(2.0) * dot(&rel, &lanes_of(|d| k(normal[d])));
-            lanes_of(|d| me.vel[d] - k(normal[d]) * s)
-        };
-        (v_w, p_w, me.rho, me.c, me.p - p_w)
+    let (v_j, p_j, rho_j, c_j, head) = match other.wall {
+        None => {
+            let head = dot(&lanes_of(#[inline(always)] |d| k(scheme.gravity[d])), unit) * r;
+            (
+                other.vel,
+                other.p,
+                other.rho,
+                other.c,
+                k(-0.5) * (me.rho + other.rho) * head,
+            )
+        }
+        Some((owner, normal)) => {
+            let lift = wall_lift_of(scheme, owner, unit, r);
+            let p_w = match scheme.riemann.wall_pressure {
+                WallPressure::Clamped => me.p.max(k(0.0)) + me.rho * lift.max(k(0.0)),
+                WallPressure::Extrapolated => (me.p + me.rho * lift).max(k(0.0)),
+            };
+            // Mirror the velocity relative to the wall across the wall's face: v_w = v_i −
+            // 2((v_i − u_w)·n)n. Only the normal part reverses; mirroring the tangential part
+            // too (v_w = 2u_w − v_i) would give every diagonal wall pair a velocity jump from
+            // flow *along* the wall, and the dissipation of that jump is a drag on the front
+            // (docs/decisions.md). No-slip stays with the viscous term (src/core/viscosity.rs).
+            let v_w: [T; D] = match normal {
+                None => lanes_of(#[inline(always)] |d| other.vel[d] * k(2.0) - me.vel[d]),
+                Some(n) => {
+                    let rel: [T; D] = lanes_of(#[inline(always)] |d| me.vel[d] - other.vel[d]);
+                    let s = k(2.0) * dot(&rel, &n);
+                    lanes_of(#[inline(always)] |d| me.vel[d] - n[d] * s)
+                }
+            };
+            (v_w, p_w, me.rho, me.c, me.p - p_w)
+        }
     };
     let left = SideState {
         rho: me.rho,
@@ -188,5 +223,5 @@ pub(super) fn relative_velocity<T: Real, const D: usize>(
 ) -> [T; D] {
     let k = T::splat;
     let w = k(0.5) * (left.u + right.u) - u_star;
-    lanes_of(|d| (me.vel[d] - v_j[d]) * k(0.5) + unit[d] * w)
+    lanes_of(#[inline(always)] |d| (me.vel[d] - v_j[d]) * k(0.5) + unit[d] * w)
 }

@@ -8,7 +8,7 @@
 use super::grid::{NeighbourList, Pair};
 use super::kernel::Kernel;
 use super::lane_rates::{continuity_lanes, momentum_lanes};
-use super::pair_sides::{Own, pair_sides, relative_velocity};
+use super::pair_sides::{Other, Own, pair_sides, relative_velocity};
 use super::particles::Particles;
 use super::reconstruction::{Gradients, OwnStates, PairStates, Reconstructed, gradients_for};
 use super::riemann::Interface;
@@ -36,8 +36,8 @@ pub(super) fn solve_pair<const D: usize, S: PairStates<D>>(
     let wall = other.is_wall();
     let own = Own::of(me);
     let unit = &pair.unit.0;
-    let (left, right, v_j, head) =
-        pair_sides(scheme, &own, other, || normals[pair.j as usize], pair.r, unit);
+    let side = Other::of(other, || normals[pair.j as usize]);
+    let (left, right, v_j, head) = pair_sides(scheme, &own, &side, pair.r, unit);
     // A pair across the phase interface of a two-phase run takes the two-impedance solution;
     // every other pair (all of them in a single-phase run) the scheme's own.
     let star = if !wall && other.owner != me.owner {

@@ -78,6 +78,6 @@ unsafe fn run_avx2<R>(f: impl FnOnce() -> R) -> R {
 /// registers instead of 16, so the lane loops' two pairs in flight stay in registers.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f,avx512vl,avx2,fma,bmi1,bmi2,lzcnt,popcnt")]
-unsafe fn run_avx512<R>(f: impl FnOnce() -> R) -> R {
+pub(crate) unsafe fn run_avx512<R>(f: impl FnOnce() -> R) -> R {
     f()
 }

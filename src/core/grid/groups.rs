@@ -112,8 +112,14 @@ impl<const D: usize> CellGroups<D> {
 /// The lanes' displacements to `pj` and their squared lengths.
 #[inline(always)]
 pub fn lane_offsets<const D: usize>(pi: &[F8; D], pj: Vect<D>) -> ([F8; D], F8) {
-    let d: [F8; D] = lanes_of(|k| F8::splat(pj[k]) - pi[k]);
-    let mut r2 = F8::splat(0.0);
+    lane_offsets_to(pi, &lanes_of(#[inline(always)] |k| F8::splat(pj[k])))
+}
+
+/// [`lane_offsets`] to a position given in lanes (two neighbours' side by side in an `F16`).
+#[inline(always)]
+pub fn lane_offsets_to<T: Real, const D: usize>(pi: &[T; D], pj: &[T; D]) -> ([T; D], T) {
+    let d: [T; D] = lanes_of(#[inline(always)] |k| pj[k] - pi[k]);
+    let mut r2 = T::splat(0.0);
     for dk in &d {
         r2 = r2 + *dk * *dk;
     }
@@ -132,17 +138,17 @@ fn lane_hits(lanes: &[u32; LANES], live: M8, j: u32, r2: F8, support2: f32) -> M
 /// The list build's pair geometry from the lanes' displacements `d` and their squared lengths:
 /// r = √r², the kernel's −dW/dr and e = d·(1/r), the operations of the scalar build.
 #[inline(always)]
-pub fn lane_geometry<const D: usize>(kernel: &Kernel, d: &[F8; D], r2: F8) -> (F8, F8, [F8; D]) {
+pub fn lane_geometry<T: Real, const D: usize>(kernel: &Kernel, d: &[T; D], r2: T) -> (T, T, [T; D]) {
     let r = r2.sqrt();
     let dw = -kernel.slope(r);
-    let inv = F8::splat(1.0) / r;
-    (r, dw, lanes_of(|k| d[k] * inv))
+    let inv = T::splat(1.0) / r;
+    (r, dw, lanes_of(#[inline(always)] |k| d[k] * inv))
 }
 
 /// The lanes' positions.
 #[inline(always)]
 pub fn lane_positions<const D: usize>(pos: &[Vect<D>], lanes: &[u32; LANES]) -> [F8; D] {
-    lanes_of(|k| F8::from_fn(|l| pos[lanes[l] as usize][k]))
+    lanes_of(#[inline(always)] |k| F8::from_fn(#[inline(always)] |l| pos[lanes[l] as usize][k]))
 }
 
 /// Builds the cell groups of `particles` (in `grid`'s order) and, with `store_pairs`, their

@@ -12,6 +12,7 @@ mod sort;
 pub use cells::CellGrid;
 pub use groups::{
     CellGroups, Group, GroupChunk, Near, build_lists_and_groups, lane_geometry, lane_offsets,
+    lane_offsets_to,
     lane_positions,
 };
 pub use neighbours::{ListChunk, NeighbourList, Pair, build_neighbours, build_neighbours_except};

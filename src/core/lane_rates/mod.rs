@@ -1,23 +1,26 @@
 //! The momentum and continuity pair loops over cell groups (src/core/grid/groups.rs): eight
-//! particles of one cell solved against one neighbour per instruction, the neighbour's state
-//! broadcast, the pair geometry recomputed from the positions the lists were built at. Each lane
-//! adds its pairs in its list's order and adds an exact zero for the others, so every rate is the
-//! list loop's (src/core/rates.rs) bit for bit; tests/simd_paths.rs compares the two.
+//! particles of one cell solved against one neighbour per instruction, or with AVX-512 against
+//! two (src/core/lanes/x86_512.rs), the neighbours' state broadcast, the pair geometry
+//! recomputed from the positions the lists were built at. Each lane adds its pairs in its list's
+//! order and adds an exact zero for the others, so every rate is the list loop's
+//! (src/core/rates.rs) bit for bit; tests/simd_paths.rs compares the two.
 
 #![allow(clippy::needless_range_loop)]
 
-use super::grid::{
-    CellGroups, Group, GroupChunk, Near, NeighbourList, lane_geometry, lane_offsets,
-    lane_positions,
-};
-use super::kernel::Kernel;
-use super::lanes::{F8, LANES, M8, Real, lanes_of};
-use super::pair_sides::{Own, Peer, dot, pair_sides, relative_velocity};
+mod pass;
+
+pub(crate) use pass::{GroupAt, LaneNeighbour, LaneRate, run_groups, scaled_vects, two_per_turn};
+use pass::run_groups_in;
+use super::grid::{CellGroups, Group, Near, NeighbourList};
+#[cfg(target_arch = "x86_64")]
+use super::lanes::F16;
+use super::lanes::{F8, LANES, Real, Turn, lanes_of};
+use super::pair_sides::{Other, Own, Peer, dot, pair_sides, relative_velocity};
 use super::reconstruction::Reconstruction;
 use super::riemann::Interface;
 use super::scheme::Scheme;
 use super::vector::{Mat, Vect};
-use rayon::prelude::*;
+use std::marker::PhantomData;
 
 /// Whether a run's pair loops take the lane form: where the wider instruction set runs
 /// (src/core/wide.rs), for a fixed smoothing length, one phase, no periodic seam and no
@@ -47,129 +50,102 @@ pub fn pair_loops<const D: usize>(scheme: &Scheme<D>) -> &'static str {
     }
 }
 
-/// The lanes' own state.
+/// The lanes' own state, in every neighbour's copy of the lanes.
 #[inline(always)]
-fn own_lanes<const D: usize>(peers: &[Peer<D>], lanes: &[u32; LANES]) -> Own<F8, D> {
-    let at = |l: usize| &peers[lanes[l] as usize];
+fn own_lanes<V: Turn, const D: usize>(peers: &[Peer<D>], lanes: &[u32; LANES]) -> Own<V, D> {
+    // No closure holding the lookup: one left out of line runs in the baseline instruction set.
+    let at: [&Peer<D>; LANES] = std::array::from_fn(
+        #[inline(always)]
+        |l| &peers[lanes[l] as usize],
+    );
     Own {
-        vel: lanes_of(|k| F8::from_fn(|l| at(l).vel[k])),
-        p: F8::from_fn(|l| at(l).p),
-        rho: F8::from_fn(|l| at(l).rho),
-        c: F8::from_fn(|l| at(l).c),
+        vel: lanes_of(
+            #[inline(always)]
+            |k| V::own(F8::from_fn(#[inline(always)] |l| at[l].vel[k])),
+        ),
+        p: V::own(F8::from_fn(#[inline(always)] |l| at[l].p)),
+        rho: V::own(F8::from_fn(#[inline(always)] |l| at[l].rho)),
+        c: V::own(F8::from_fn(#[inline(always)] |l| at[l].c)),
     }
 }
-
-/// A group's lanes and where they are (the positions the groups were built at).
-pub(crate) struct GroupAt<'g, const D: usize> {
-    pub(crate) group: &'g Group,
-    pub(crate) pi: [F8; D],
+/// One turn of a group's lanes with its neighbours, the pairs solved in every lane: their
+/// geometry, the interface states, v_i − v* and V_j.
+struct LanePair<V: Turn, const D: usize> {
+    at: LaneNeighbour<V, D>,
+    star: Interface<V>,
+    rel: [V; D],
+    vol: V,
 }
 
-/// A neighbour `j` as a group's lanes see it: the lanes whose lists hold the pair (`hit`) and
-/// the list build's geometry in every lane (r, −dW/dr, e; any value in the other lanes).
-pub(crate) struct LaneNeighbour<const D: usize> {
-    pub(crate) j: u32,
-    pub(crate) hit: M8,
-    pub(crate) r: F8,
-    pub(crate) dw: F8,
-    pub(crate) unit: [F8; D],
-}
-
-impl<'g, const D: usize> GroupAt<'g, D> {
-    #[inline(always)]
-    pub(crate) fn new(groups: &CellGroups<D>, group: &'g Group) -> Self {
-        GroupAt {
-            group,
-            pi: lane_positions(&groups.pos, &group.lanes),
-        }
-    }
-
-    /// Neighbour `j`, a pair of the lanes `hits` (bit k: lane k), as the lanes see it.
-    #[inline(always)]
-    pub(crate) fn neighbour(
-        &self,
-        groups: &CellGroups<D>,
-        kernel: &Kernel,
-        j: u32,
-        hits: u8,
-    ) -> LaneNeighbour<D> {
-        let (d, r2) = lane_offsets(&self.pi, groups.pos[j as usize]);
-        let (r, dw, unit) = lane_geometry(kernel, &d, r2);
-        let hit = M8::from_bits(hits);
-        LaneNeighbour { j, hit, r, dw, unit }
-    }
-
-    /// The lanes' values of a per-particle array.
-    #[inline(always)]
-    pub(crate) fn load(&self, of: impl Fn(usize) -> f32) -> F8 {
-        F8::from_fn(|l| of(self.group.lanes[l] as usize))
-    }
-}
-
-/// `add(pair(j))` for each `j` of `near`, in order, the pairs computed two per turn: each
-/// pair's chain (square root, division, kernel, solver) is long and the two are independent,
-/// so the core overlaps them. A neighbour of no lane adds an exact zero everywhere (a sum from
-/// +0 is never −0), so every lane's sum is its list's.
-#[inline(always)]
-pub(crate) fn two_per_turn<P>(
-    near: Near,
-    mut pair: impl FnMut(u32, u8) -> P,
-    mut add: impl FnMut(&P),
-) {
-    let n = near.js.len();
-    let (js, hits) = (near.js, &near.hits[..n]);
-    let mut k = 0;
-    while k + 1 < n {
-        let (a, b) = (pair(js[k], hits[k]), pair(js[k + 1], hits[k + 1]));
-        add(&a);
-        add(&b);
-        k += 2;
-    }
-    if k < n {
-        add(&pair(js[k], hits[k]));
-    }
-}
-
-/// One neighbour of a group's lanes with the pair solved in every lane: its geometry, the
-/// interface state, v_i − v* and V_j.
-struct LanePair<const D: usize> {
-    at: LaneNeighbour<D>,
-    star: Interface<F8>,
-    rel: [F8; D],
-    vol: f32,
-}
-
-/// A group's lanes as the Riemann pairs read them: where they are, their own state.
-struct GroupLanes<'g, const D: usize> {
-    at: GroupAt<'g, D>,
-    own: Own<F8, D>,
+/// A group's lanes as the Riemann pairs read them: where they are, their own state (and ρ_i
+/// once, for the sums' last factor).
+struct GroupLanes<'g, V: Turn, const D: usize> {
+    at: GroupAt<'g, V, D>,
+    own: Own<V, D>,
+    rho: F8,
 }
 
 impl<const D: usize> Inputs<'_, D> {
     #[inline(always)]
-    fn lanes<'g>(&self, group: &'g Group) -> GroupLanes<'g, D> {
+    fn lanes<'g, V: Turn>(&self, group: &'g Group) -> GroupLanes<'g, V, D> {
         GroupLanes {
             at: GroupAt::new(self.groups, group),
             own: own_lanes(self.peers, &group.lanes),
+            rho: F8::from_fn(#[inline(always)] |l| self.peers[group.lanes[l] as usize].rho),
         }
     }
 
-    /// The pair of the group's lanes with neighbour `j`, solved in every lane.
+    /// Whether neighbours `a` and `b` can share a turn of two: the same branch of the pair
+    /// problem for both (two fluid particles, or two of one solid's boundary particles whose
+    /// normals are both zero or both not).
     #[inline(always)]
-    fn solve(&self, g: &GroupLanes<D>, j: u32, hits: u8) -> LanePair<D> {
+    fn same_kind(&self, a: u32, b: u32) -> bool {
+        let (pa, pb) = (&self.peers[a as usize], &self.peers[b as usize]);
+        match (pa.is_wall(), pb.is_wall()) {
+            (false, false) => true,
+            (true, true) => {
+                let zero = |j: u32| self.normals[j as usize] == Vect::ZERO;
+                pa.owner == pb.owner && zero(a) == zero(b)
+            }
+            _ => false,
+        }
+    }
+
+    /// The pairs of the group's lanes with neighbours `a` and `b` (`b` ignored by an [`F8`]
+    /// turn; of [`Self::same_kind`] as `a`), solved in every lane.
+    #[inline(always)]
+    fn solve<V: Turn>(&self, g: &GroupLanes<V, D>, a: (u32, u8), b: (u32, u8)) -> LanePair<V, D> {
         let Inputs {
             groups,
             peers,
             normals,
             scheme,
         } = *self;
-        let at = g.at.neighbour(groups, &scheme.kernel, j, hits);
-        let other = &peers[j as usize];
+        let at = g.at.neighbours(groups, &scheme.kernel, a, b);
+        let (pa, pb) = (&peers[a.0 as usize], &peers[b.0 as usize]);
+        // No closures here: one left out of line runs in the baseline instruction set.
+        let wall = if pa.is_wall() {
+            let (na, nb) = (normals[a.0 as usize], normals[b.0 as usize]);
+            let normal = if na != Vect::ZERO {
+                Some(lanes_of(#[inline(always)] |d| V::of_two(na[d], nb[d])))
+            } else {
+                None
+            };
+            Some((pa.owner, normal))
+        } else {
+            None
+        };
+        let other = Other {
+            vel: lanes_of(#[inline(always)] |d| V::of_two(pa.vel[d], pb.vel[d])),
+            p: V::of_two(pa.p, pb.p),
+            rho: V::of_two(pa.rho, pb.rho),
+            c: V::of_two(pa.c, pb.c),
+            wall,
+        };
         let own = &g.own;
-        let (left, right, v_j, head) =
-            pair_sides(scheme, own, other, || normals[j as usize], at.r, &at.unit);
-        let riemann = scheme.riemann.for_pair(other.is_wall());
-        let h = F8::splat(scheme.kernel.h);
+        let (left, right, v_j, head) = pair_sides(scheme, own, &other, at.r, &at.unit);
+        let riemann = scheme.riemann.for_pair(pa.is_wall());
+        let h = V::splat(scheme.kernel.h);
         let star = scheme
             .pair_scheme
             .solve(&riemann, &left, &right, at.r, h, head);
@@ -178,69 +154,47 @@ impl<const D: usize> Inputs<'_, D> {
             at,
             star,
             rel,
-            vol: other.vol,
+            vol: V::of_two(pa.vol, pb.vol),
         }
     }
 
-    /// Calls `add` for each neighbour in `near` of the group's lanes, in order.
+    /// Calls `add` for each turn of the group's lanes with the neighbours in `near`, in order:
+    /// with [`F8`] two turns of one neighbour in flight, with `F16` one turn of two neighbours
+    /// of one kind (a neighbour whose next is of another kind takes a turn alone, its second
+    /// copy of the lanes hitting nothing).
     #[inline(always)]
-    fn for_each_pair(&self, g: &GroupLanes<D>, near: Near, add: impl FnMut(&LanePair<D>)) {
-        two_per_turn(
-            near,
-            #[inline(always)]
-            |j, hits| self.solve(g, j, hits),
-            add,
-        );
-    }
-}
-
-/// A rate computed eight lanes at a time: each group's lanes' values from its neighbours.
-/// A trait, not a closure: a closure reached through a reference is compiled out of line, in
-/// the baseline instruction set, where the AVX form's operations are calls.
-pub(crate) trait LaneRate<const D: usize>: Sync {
-    type Out: Copy + Send + Sync;
-    fn rate(&self, group: &Group, near: Near) -> [Self::Out; LANES];
-}
-
-/// Runs `pass` for every group in parallel, each lane's value into its particle's slot of `out`;
-/// the other particles' (boundary particles) get `rest`, or keep their value if `None`.
-pub(crate) fn run_groups<const D: usize, R: LaneRate<D>>(
-    out: &mut [R::Out],
-    rest: Option<R::Out>,
-    groups: &CellGroups<D>,
-    pass: &R,
-) {
-    let parts = groups.split(out);
-    groups
-        .chunks
-        .par_iter()
-        .zip(parts)
-        .for_each(|(chunk, out)| {
-            super::wide::run(
+    fn for_each_pair<V: Turn>(
+        &self,
+        g: &GroupLanes<V, D>,
+        near: Near,
+        mut add: impl FnMut(&LanePair<V, D>),
+    ) {
+        if V::NEIGHBOURS == 1 {
+            return two_per_turn(
+                near,
                 #[inline(always)]
-                || run_chunk(chunk, out, rest, pass),
-            )
-        });
-}
-
-#[inline(always)]
-fn run_chunk<const D: usize, R: LaneRate<D>>(
-    chunk: &GroupChunk,
-    out: &mut [R::Out],
-    rest: Option<R::Out>,
-    pass: &R,
-) {
-    if let Some(v) = rest {
-        out.fill(v);
-    }
-    for (g, group) in chunk.groups.iter().enumerate() {
-        let v = pass.rate(group, chunk.near_of(g));
-        for k in 0..group.len as usize {
-            out[group.lanes[k] as usize - chunk.lo] = v[k];
+                |j, hits| self.solve(g, (j, hits), (j, 0)),
+                add,
+            );
+        }
+        let n = near.js.len();
+        let (js, hits) = (near.js, &near.hits[..n]);
+        // One turn in flight: two (as the one-neighbour form keeps two pairs) ran at 0.86× in
+        // 2D and 0.77× in 3D (docs/performance.md), its state no longer in registers.
+        let mut k = 0;
+        while k < n {
+            let a = (js[k], hits[k]);
+            let b = if k + 1 < n && self.same_kind(js[k], js[k + 1]) {
+                k += 2;
+                (js[k - 1], hits[k - 1])
+            } else {
+                k += 1;
+                (a.0, 0)
+            };
+            add(&self.solve(g, a, b));
         }
     }
 }
-
 /// What both lane passes read.
 #[derive(Clone, Copy)]
 struct Inputs<'a, const D: usize> {
@@ -250,42 +204,64 @@ struct Inputs<'a, const D: usize> {
     scheme: &'a Scheme<D>,
 }
 
-struct Momentum<'a, const D: usize>(Inputs<'a, D>);
+struct Momentum<'a, V, const D: usize>(Inputs<'a, D>, PhantomData<fn() -> V>);
 
-impl<const D: usize> LaneRate<D> for Momentum<'_, D> {
+impl<V: Turn, const D: usize> LaneRate<D> for Momentum<'_, V, D> {
     type Out = Vect<D>;
     #[inline(always)]
     fn rate(&self, group: &Group, near: Near) -> [Vect<D>; LANES] {
-        let g = self.0.lanes(group);
+        let g = self.0.lanes::<V>(group);
         let mut force = [F8::splat(0.0); D];
         self.0.for_each_pair(
             &g,
             near,
             #[inline(always)]
             |pair| {
-                let s = pair.at.dw * F8::splat(pair.vol) * pair.star.p_star;
+                let s = pair.at.dw * pair.vol * pair.star.p_star;
                 for k in 0..D {
-                    force[k] =
-                        force[k] + F8::select(pair.at.hit, pair.at.unit[k] * s, F8::splat(0.0));
+                    let term = V::select(pair.at.hit, pair.at.unit[k] * s, V::splat(0.0));
+                    force[k] = V::add_in_order(force[k], term);
                 }
             },
         );
-        let f = F8::splat(-2.0 * self.0.scheme.gradient_scale) / g.own.rho;
+        let f = F8::splat(-2.0 * self.0.scheme.gradient_scale) / g.rho;
         scaled_vects(&force, f)
     }
 }
+/// The turn of two neighbours where there is one (x86-64 with AVX-512, chosen at run time),
+/// else of one.
+#[cfg(target_arch = "x86_64")]
+type Wide = F16;
+#[cfg(not(target_arch = "x86_64"))]
+type Wide = F8;
 
-/// Each lane's vector `v·f`, the lanes taken apart into one `Vect` per particle.
-#[inline(always)]
-pub(crate) fn scaled_vects<const D: usize>(v: &[F8; D], f: F8) -> [Vect<D>; LANES] {
-    let mut out = [Vect::ZERO; LANES];
-    for k in 0..D {
-        let c = (v[k] * f).to_array();
-        for l in 0..LANES {
-            out[l].0[k] = c[l];
-        }
+/// Whether the Riemann lane passes take two neighbours a turn: where the AVX-512 form runs
+/// (and, in this module's tests, unless a test asks for the one-neighbour turns).
+fn two_neighbour_turns() -> bool {
+    let on = super::wide::form() == super::wide::Form::Avx512;
+    #[cfg(test)]
+    let on = on && !tests::ONE_NEIGHBOUR_TURNS.with(|c| c.get());
+    on
+}
+
+/// Runs a Riemann lane pass in its widest turn: two neighbours a turn (`F16`) where
+/// src/core/wide.rs runs the AVX-512 form, one (`F8`) elsewhere. The same bits either way.
+fn run_riemann<const D: usize, T: Copy + Send + Sync, R8, R16>(
+    out: &mut [T],
+    rest: T,
+    groups: &CellGroups<D>,
+    narrow: R8,
+    wide: R16,
+) where
+    R8: LaneRate<D, Out = T>,
+    R16: LaneRate<D, Out = T>,
+{
+    #[cfg(target_arch = "x86_64")]
+    if two_neighbour_turns() {
+        return run_groups_in::<F16, D, R16>(out, Some(rest), groups, &wide);
     }
-    out
+    let _ = &wide;
+    run_groups_in::<F8, D, R8>(out, Some(rest), groups, &narrow)
 }
 
 /// [`super::rates::momentum_rates`] in lanes: dv/dt = −(2·scale/ρ_i) Σ_j V_j p* dw e_ij.
@@ -297,31 +273,41 @@ pub(super) fn momentum_lanes<const D: usize>(
     scheme: &Scheme<D>,
 ) -> u64 {
     let groups = &list.groups;
-    let pass = Momentum(Inputs {
+    let inputs = Inputs {
         groups,
         peers,
         normals,
         scheme,
-    });
-    run_groups(acc, Some(Vect::ZERO), groups, &pass);
+    };
+    run_riemann(
+        acc,
+        Vect::ZERO,
+        groups,
+        Momentum::<F8, D>(inputs, PhantomData),
+        Momentum::<Wide, D>(inputs, PhantomData),
+    );
     list.pair_count() as u64
 }
 
-struct Continuity<'a, const D: usize> {
+struct Continuity<'a, V, const D: usize> {
     inputs: Inputs<'a, D>,
     correction: &'a [Mat<D>],
+    turn: PhantomData<fn() -> V>,
 }
 
-impl<const D: usize> LaneRate<D> for Continuity<'_, D> {
+impl<V: Turn, const D: usize> LaneRate<D> for Continuity<'_, V, D> {
     type Out = f32;
     #[inline(always)]
     fn rate(&self, group: &Group, near: Near) -> [f32; LANES] {
-        let g = self.inputs.lanes(group);
-        let at = |l: usize| &self.correction[group.lanes[l] as usize].0;
-        let mut b = [[F8::splat(0.0); D]; D];
+        let g = self.inputs.lanes::<V>(group);
+        let at: [&[[f32; D]; D]; LANES] = std::array::from_fn(
+            #[inline(always)]
+            |l| &self.correction[group.lanes[l] as usize].0,
+        );
+        let mut b = [[V::splat(0.0); D]; D];
         for a in 0..D {
             for c in 0..D {
-                b[a][c] = F8::from_fn(|l| at(l)[a][c]);
+                b[a][c] = V::own(F8::from_fn(#[inline(always)] |l| at[l][a][c]));
             }
         }
         let mut div = F8::splat(0.0);
@@ -331,12 +317,12 @@ impl<const D: usize> LaneRate<D> for Continuity<'_, D> {
             #[inline(always)]
             |pair| {
                 // B_i e, row by row from zero ([`Mat::mul_vec`]'s operations).
-                let be: [F8; D] = lanes_of(|a| dot(&b[a], &pair.at.unit));
-                let term = F8::splat(pair.vol) * pair.at.dw * dot(&pair.rel, &be);
-                div = div + F8::select(pair.at.hit, term, F8::splat(0.0));
+                let be: [V; D] = lanes_of(#[inline(always)] |a| dot(&b[a], &pair.at.unit));
+                let term = pair.vol * pair.at.dw * dot(&pair.rel, &be);
+                div = V::add_in_order(div, V::select(pair.at.hit, term, V::splat(0.0)));
             },
         );
-        (F8::splat(2.0) * g.own.rho * div).to_array()
+        (F8::splat(2.0) * g.rho * div).to_array()
     }
 }
 
@@ -350,16 +336,23 @@ pub(super) fn continuity_lanes<const D: usize>(
     scheme: &Scheme<D>,
 ) -> u64 {
     let groups = &list.groups;
-    let pass = Continuity {
-        inputs: Inputs {
-            groups,
-            peers,
-            normals,
-            scheme,
-        },
-        correction,
+    let inputs = Inputs {
+        groups,
+        peers,
+        normals,
+        scheme,
     };
-    run_groups(drho, Some(0.0), groups, &pass);
+    let narrow = Continuity::<F8, D> {
+        inputs,
+        correction,
+        turn: PhantomData,
+    };
+    let wide = Continuity::<Wide, D> {
+        inputs,
+        correction,
+        turn: PhantomData,
+    };
+    run_riemann(drho, 0.0, groups, narrow, wide);
     list.pair_count() as u64
 }
 

@@ -1,4 +1,5 @@
-//! Contract: the lane form changes nothing but speed. On a jittered 2D and 3D cloud beside two
+//! Contract: the lane form changes nothing but speed, with one neighbour a turn (`F8`) and, where
+//! this CPU has AVX-512, two (`F16`). On a jittered 2D and 3D cloud beside two
 //! walls (one moving, one accelerating; normals set and zero), with halo-like unlisted particles
 //! and particles moved off their bins after the sort, (1) the lists built with the groups equal
 //! `build_neighbours_except`'s pair for pair, bit for bit (j, r, −dW/dr, e), and (2) the lane
@@ -29,6 +30,11 @@ use crate::core::riemann::{
 use crate::core::scheme::SolidMotion;
 
 const DX: f32 = 0.01;
+
+thread_local! {
+    /// Set: the Riemann lane passes take one neighbour a turn even where AVX-512 runs.
+    pub(super) static ONE_NEIGHBOUR_TURNS: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+}
 
 /// A small deterministic generator (the cloud must be the same on every machine).
 struct Lcg(u64);
@@ -206,12 +212,19 @@ fn check<const D: usize>(n: usize) {
             assert_eq!((&a.near, &a.start), (&b.near, &b.start), "{name}: groups");
         }
         let q = p.clone();
-        for (form, list) in [("lanes", &lanes), ("groups alone", &bare)] {
+        let turns = [("one neighbour a turn", true), ("two a turn", false)];
+        for ((form, list), (turn, one)) in [("lanes", &lanes), ("groups alone", &bare)]
+            .into_iter()
+            .flat_map(|f| turns.map(|t| (f, t)))
+        {
+            let form = format!("{form}, {turn}");
+            ONE_NEIGHBOUR_TURNS.with(|c| c.set(one));
             let (mut p, mut q) = (p.clone(), q.clone());
             momentum_rates(&mut p, &lists, &scheme);
             momentum_rates(&mut q, list, &scheme);
             continuity_rates(&mut p, &lists, &scheme);
             continuity_rates(&mut q, list, &scheme);
+            ONE_NEIGHBOUR_TURNS.with(|c| c.set(false));
             for i in 0..p.len() {
                 for d in 0..D {
                     assert_eq!(

@@ -4,7 +4,8 @@
 //! lane, the bits it gives over `f32`. On x86-64 an `F8` is one AVX register (`x86.rs`; used only
 //! where src/core/wide.rs found AVX2, inside its AVX2 form, where the intrinsics inline); elsewhere
 //! eight floats in an array (`portable.rs`). Left to the compiler, the array form vectorised one
-//! pair loop and not the other (docs/decisions.md).
+//! pair loop and not the other (docs/decisions.md). With AVX-512, `F16` (`x86_512.rs`) holds a
+//! group's eight lanes twice, against two neighbours, behind the same [`Real`] and [`Turn`].
 
 #![allow(clippy::needless_range_loop)]
 
@@ -14,6 +15,10 @@ use std::ops::{Add, Div, Mul, Neg, Sub};
 mod x86;
 #[cfg(target_arch = "x86_64")]
 pub use x86::{F8, M8};
+#[cfg(target_arch = "x86_64")]
+mod x86_512;
+#[cfg(target_arch = "x86_64")]
+pub use x86_512::{F16, M16};
 
 // Compiled into the x86-64 tests too, so both forms are checked here.
 #[cfg(any(not(target_arch = "x86_64"), test))]
@@ -89,6 +94,49 @@ pub fn lanes_of<T: Real, const N: usize>(mut f: impl FnMut(usize) -> T) -> [T; N
 /// Lanes in an [`F8`].
 pub const LANES: usize = 8;
 
+/// The vector one turn of a Riemann lane loop computes in: a group's eight lanes against one
+/// neighbour ([`F8`]) or, with AVX-512, against two side by side (`F16`, lanes 0–7 the first
+/// neighbour's pairs, 8–15 the second's). Each lane's sums still take its pairs one at a time in
+/// list order ([`Turn::add_in_order`]), so either gives the same bits.
+pub trait Turn: Real {
+    /// Neighbours a turn takes.
+    const NEIGHBOURS: usize;
+    /// Each lane's own value, in every neighbour's copy of the lanes.
+    fn own(v: F8) -> Self;
+    /// `a` (the first neighbour's value) in its copy, `b` in the second's (ignored by [`F8`]).
+    fn of_two(a: f32, b: f32) -> Self;
+    /// The lanes whose lists hold the first neighbour (bit k: lane k), and the second's.
+    fn hits(a: u8, b: u8) -> Self::Mask;
+    /// `acc + t`, one neighbour's copy of the lanes after the other, in list order.
+    fn add_in_order(acc: F8, t: Self) -> F8;
+    /// Runs `f` in an instruction-set form that has this vector (src/core/wide.rs).
+    fn run<R>(f: impl FnOnce() -> R) -> R;
+}
+
+impl Turn for F8 {
+    const NEIGHBOURS: usize = 1;
+    #[inline(always)]
+    fn own(v: F8) -> Self {
+        v
+    }
+    #[inline(always)]
+    fn of_two(a: f32, _: f32) -> Self {
+        F8::splat(a)
+    }
+    #[inline(always)]
+    fn hits(a: u8, _: u8) -> M8 {
+        M8::from_bits(a)
+    }
+    #[inline(always)]
+    fn add_in_order(acc: F8, t: Self) -> F8 {
+        acc + t
+    }
+    #[inline(always)]
+    fn run<R>(f: impl FnOnce() -> R) -> R {
+        super::wide::run(f)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     //! Contract: each lane of an `F8` operation is bit for bit the scalar operation on that
@@ -149,6 +197,64 @@ mod tests {
                 assert_eq!(M::from_bits(black_box(bits)).bits(), bits as u32, "mask {bits:#b}");
             }
         }};
+    }
+
+    /// Each half of an `F16` operation is the `F8` operation on that half (and so the scalar
+    /// one, above); a turn of two adds its halves in order.
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn two_neighbour_lanes_match_the_eight_lane_operations_bit_for_bit() {
+        if !(std::is_x86_feature_detected!("avx512f") && std::is_x86_feature_detected!("avx512vl"))
+        {
+            println!("no AVX-512 on this CPU: the two-neighbour turns do not run here");
+            return;
+        }
+        let f8 = |v: [f32; LANES]| F8::from_fn(|k| black_box(v)[k]);
+        let same = |x: F16, lo: F8, hi: F8| {
+            let (x, want) = (x.to_array(), [lo.to_array(), hi.to_array()].concat());
+            for k in 0..16 {
+                assert_eq!(x[k].to_bits(), want[k].to_bits(), "lane {k}");
+            }
+        };
+        for shift in 0..LANES {
+            let v = |s: usize| -> [f32; LANES] { std::array::from_fn(|k| VALUES[(k + s) % LANES]) };
+            let (a0, a1, b0, b1) = (f8(v(0)), f8(v(3)), f8(v(shift)), f8(v(shift + 5)));
+            let (a, b) = (F16::join(a0, a1), F16::join(b0, b1));
+            let (h0, h1) = a.halves();
+            same(F16::join(h0, h1), a0, a1);
+            same(a + b, a0 + b0, a1 + b1);
+            same(a - b, a0 - b0, a1 - b1);
+            same(a * b, a0 * b0, a1 * b1);
+            same(a / b, a0 / b0, a1 / b1);
+            same(-a, -a0, -a1);
+            same(Real::sqrt(a), Real::sqrt(a0), Real::sqrt(a1));
+            same(Real::max(a, b), Real::max(a0, b0), Real::max(a1, b1));
+            same(Real::min(a, b), Real::min(a0, b0), Real::min(a1, b1));
+            same(
+                F16::select(a.lt(b), a, b),
+                F8::select(a0.lt(b0), a0, b0),
+                F8::select(a1.lt(b1), a1, b1),
+            );
+            same(
+                F16::select(a.ge(b), a, b),
+                F8::select(a0.ge(b0), a0, b0),
+                F8::select(a1.ge(b1), a1, b1),
+            );
+            let (x, y) = (black_box(VALUES[shift]), black_box(VALUES[(shift + 1) % LANES]));
+            same(F16::of_two(x, y), F8::splat(x), F8::splat(y));
+            same(F16::own(a0), a0, a0);
+            let acc = Turn::add_in_order(b0, a);
+            let want = b0 + a0 + a1;
+            for (k, (x, w)) in acc.to_array().iter().zip(want.to_array()).enumerate() {
+                assert_eq!(x.to_bits(), w.to_bits(), "sum, lane {k}");
+            }
+        }
+        for bits in [0u8, 1, 0x80, 0xa5, 0xff] {
+            let m = <F16 as Turn>::hits(black_box(bits), black_box(!bits));
+            assert_eq!(m.bits(), bits as u32 | ((!bits) as u32) << 8, "hits {bits:#b}");
+            assert_eq!(m.any(), true);
+        }
+        assert!(!<F16 as Turn>::hits(0, 0).any());
     }
 
     #[test]

@@ -70,6 +70,17 @@ impl M8 {
 }
 
 impl F8 {
+    /// The register (for x86_512.rs's F16).
+    #[inline(always)]
+    pub(super) fn raw(self) -> __m256 {
+        self.0
+    }
+
+    #[inline(always)]
+    pub(super) fn from_raw(v: __m256) -> F8 {
+        F8(v)
+    }
+
     #[inline(always)]
     pub fn from_fn(mut f: impl FnMut(usize) -> f32) -> F8 {
         let mut v = [0.0f32; LANES];
