@@ -2,7 +2,7 @@
 //! time and keeps, at every advection step or at the end as marked:
 //! - `Finite`: every particle value finite (every step);
 //! - `NoPenetration`: the walls' physics, not the put-back net behind it, keeps the fluid out:
-//!   the net (`keep_fluid_out_of_solids`, every sub-step) found a fluid particle more than
+//!   the net (`PutBack`, every sub-step) found a fluid particle more than
 //!   `PUT_BACK_DEPTH` = 0.1 dx past a face at most once per 10⁵ fluid particle-steps (counted before it acts; the bound of
 //!   tests/no_penetration.rs). A position check after the net could not fail;
 //! - `NoneLost`: every fluid particle still inside the tank (end): the count is conserved;

@@ -1,5 +1,5 @@
 //! Contract: the walls' own physics keeps the water out. Every sub-step a last-line net
-//! (`keep_fluid_out_of_solids`) puts any fluid particle found past a solid face back on it; a
+//! (`PutBack`) puts any fluid particle found past a solid face back on it; a
 //! check of positions *after* that net cannot fail, so this one counts how often the net had
 //! something to do (`SimClock::wall_put_backs`, reported in summary.json) against the fluid
 //! particle-steps it watched, over the first 0.5 s of every shipped scene (at its shipped

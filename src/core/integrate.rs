@@ -191,6 +191,49 @@ pub fn kick_density_and_drift<const D: usize>(parts: &mut Particles<D>, dt: f32,
         });
 }
 
+/// [`kick_density_and_drift`], then `after(x, v)` for each fluid particle (the walls' put-back
+/// net), in the same sweep; returns what `after` gave, joined by `join` from `none`, and the
+/// largest c + |v| of a fluid particle as the sweep left it — the next sub-step's Δt
+/// ([`acoustic_dt_at`]) without a sweep and a fork–join of its own. Per particle the same
+/// operations as the three passes one after another, and a maximum does not depend on the order
+/// it is taken in, so the bits are theirs.
+pub fn kick_density_and_drift_then<const D: usize, R: Copy + Send + Sync>(
+    parts: &mut Particles<D>,
+    dt: f32,
+    drift: f32,
+    none: R,
+    after: impl Fn(&mut Vect<D>, &mut Vect<D>) -> R + Sync,
+    join: impl Fn(R, R) -> R + Sync,
+) -> (R, f32) {
+    let Particles {
+        pos,
+        vel,
+        rho,
+        drho,
+        c,
+        kind,
+        ..
+    } = parts;
+    rho.par_iter_mut()
+        .zip(pos.par_iter_mut())
+        .zip(vel.par_iter_mut())
+        .enumerate()
+        .with_min_len(1024)
+        .map(|(i, ((r, x), v))| {
+            let fluid = kind[i].is_fluid();
+            if fluid {
+                *r += drho[i] * dt;
+            }
+            *x += *v * drift;
+            if !fluid {
+                return (none, 0.0f32);
+            }
+            let out = after(x, v);
+            (out, c[i] + v.norm())
+        })
+        .reduce(|| (none, 0.0f32), |a, b| (join(a.0, b.0), f32::max(a.1, b.1)))
+}
+
 /// Adds a uniform body force (gravity) to the pressure acceleration of fluid particles.
 pub fn add_body_force<const D: usize>(parts: &mut Particles<D>, g: Vect<D>) {
     let Particles { acc, kind, .. } = parts;

@@ -578,7 +578,7 @@ fn obstacle_depth(s: Solid, p: vec3<f32>, n: ptr<function, vec3<f32>>) -> f32 {
     return depth;
 }
 
-// ρ += ½Δt·dρ/dt, x += ½Δt·v, then the put-back net (src/sim/stages.rs keep_fluid_out_of_solids).
+// ρ += ½Δt·dρ/dt, x += ½Δt·v, then the put-back net (src/sim/stages.rs PutBack).
 @compute @workgroup_size(64)
 fn half_kick_density_half_drift(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>) {
     let i = gid.x + gid.y * nwg.x * 64u;

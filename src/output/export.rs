@@ -178,7 +178,7 @@ pub struct Summary {
     pub acoustic_steps: u64,
     /// Fluid particles × acoustic sub-steps.
     pub fluid_particle_steps: u64,
-    /// Fluid particles found past a solid face and put back (see `keep_fluid_out_of_solids`).
+    /// Fluid particles found past a solid face and put back (see `PutBack`).
     pub wall_put_backs: u64,
     /// The deepest any fluid particle went past a solid face, in particle spacings, before the
     /// put-back acted (it acts beyond `PUT_BACK_DEPTH`, 0.1).

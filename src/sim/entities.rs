@@ -192,7 +192,7 @@ pub fn spawn_entities<const D: usize>(world: &mut World) {
 /// core's own motion is written back every step), and then the solid is placed there — its
 /// boundary particles shift by the difference before this step's binning. Fluid the solid now
 /// overlaps by more than `PUT_BACK_DEPTH` is put on its nearest face by the walls' put-back
-/// (`keep_fluid_out_of_solids`) at the first sub-step and counted in `wall_put_backs`: a
+/// (`PutBack`) at the first sub-step and counted in `wall_put_backs`: a
 /// placement is an event, not a motion.
 pub fn solids_into_core<const D: usize>(
     mut st: ResMut<SphState<D>>,

@@ -47,6 +47,7 @@ impl<const D: usize> Plugin for SphCorePlugin<D> {
             .init_resource::<StageTimers>()
             .init_resource::<WorkCounters>()
             .init_resource::<SubstepDt>()
+            .init_resource::<SubstepSignal>()
             .insert_resource(ActiveScene(scene.clone()))
             .init_schedule(AcousticSchedule)
             // The sub-step's systems form one chain, so a thread pool has nothing to run beside

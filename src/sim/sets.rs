@@ -55,6 +55,13 @@ pub struct ActiveScene(pub SceneSpec);
 #[derive(Resource, Default, Clone, Copy, Debug)]
 pub struct SubstepDt(pub f32);
 
+/// The largest c + |v| of a fluid particle as the last sub-step's final sweep left it (`None`
+/// before a step's first sub-step): the next sub-step's Δt without a pass of its own. Read only
+/// in one process with a fixed h; a split run refreshes its halo after that sweep and measures
+/// afresh.
+#[derive(Resource, Default, Clone, Copy, Debug)]
+pub struct SubstepSignal(pub Option<f32>);
+
 /// How the ranks of a split run agree on a time step: each proposes its own, all take the
 /// smallest. Absent in one process (the step is the process's own).
 #[derive(Resource, Clone)]

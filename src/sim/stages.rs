@@ -1,6 +1,6 @@
 //! The systems of the core schedule: thin wrappers that time a stage and call the numerical core.
 
-use super::sets::{AcousticSchedule, AgreeOnStep, CountedParticles, SubstepDt};
+use super::sets::{AcousticSchedule, AgreeOnStep, CountedParticles, SubstepDt, SubstepSignal};
 use super::device::OnDevice;
 use super::state::*;
 use super::binning::{lists_with_records, rebin, rebuild_lists};
@@ -8,6 +8,7 @@ use crate::core::integrate;
 use crate::core::particles::Kind;
 use crate::core::rates::{continuity_rates, momentum_rates};
 use crate::core::vector::Vect;
+use crate::geometry::solid::SolidInfo;
 use crate::scene::SceneSpec;
 use crate::scene::build::{build_particles, derived_numbers, scheme};
 use bevy::prelude::*;
@@ -142,14 +143,20 @@ pub fn run_acoustic_substeps<const D: usize>(world: &mut World) {
         }
     };
     let mut next = first;
+    // The step's first sub-step measures its signal speed; each next one reads what the last
+    // sweep of the one before measured (in one process with a fixed h: `SubstepSignal`).
+    world.resource_mut::<SubstepSignal>().0 = None;
+    let reuse = agree.is_none() && !world.resource::<SphState<D>>().scheme.adaptive();
     let mut sub_steps = |world: &mut World| {
         while used < dt_adv * (1.0 - 1e-9) {
             let m = next.take().or_else(|| measure(world));
+            let last = world.resource::<SubstepSignal>().0.filter(|_| reuse);
             let dt_ac = {
                 let st = world.resource::<SphState<D>>();
-                agreed(match m {
-                    Some(m) => integrate::acoustic_dt_at(m.max_signal, &st.scheme),
-                    None => integrate::acoustic_dt(&st.particles, &st.scheme),
+                agreed(match (m, last) {
+                    (Some(m), _) => integrate::acoustic_dt_at(m.max_signal, &st.scheme),
+                    (None, Some(signal)) => integrate::acoustic_dt_at(signal, &st.scheme),
+                    (None, None) => integrate::acoustic_dt(&st.particles, &st.scheme),
                 } as f64)
             };
             let dt = dt_ac.min(dt_adv - used);
@@ -228,10 +235,12 @@ pub fn riemann_continuity<const D: usize>(
     work.pressure_pairs += continuity_rates(&mut st.particles, &st.neighbours, &st.scheme);
 }
 
-/// ρ += ½Δt·dρ/dt, second half drift.
+/// ρ += ½Δt·dρ/dt, second half drift, then the put-back net, in one sweep that also measures
+/// the next sub-step's signal speed ([`SubstepSignal`]).
 pub fn half_kick_density_half_drift<const D: usize>(
     mut st: ResMut<SphState<D>>,
     mut clock: ResMut<SimClock>,
+    mut signal: ResMut<SubstepSignal>,
     dt: Res<SubstepDt>,
     dev: Option<ResMut<OnDevice<D>>>,
 ) {
@@ -239,10 +248,26 @@ pub fn half_kick_density_half_drift<const D: usize>(
     if let Some(mut dev) = dev {
         return dev.stages.half_kick_density_half_drift(dt.0);
     }
-    integrate::kick_density_and_drift(&mut st.particles, 0.5 * dt.0, 0.5 * dt.0);
-    let (put_backs, deepest) = keep_fluid_out_of_solids(&mut st);
+    let SphState {
+        particles,
+        solids,
+        solid_offsets,
+        scheme,
+        dx,
+        ..
+    } = &mut *st;
+    let net = PutBack::new(solids, solid_offsets, scheme, *dx);
+    let ((put_backs, deepest), largest) = integrate::kick_density_and_drift_then(
+        particles,
+        0.5 * dt.0,
+        0.5 * dt.0,
+        (0u64, 0.0f32),
+        |x, v| net.apply(x, v),
+        |a, b| (a.0 + b.0, a.1.max(b.1)),
+    );
+    signal.0 = Some(largest);
     clock.wall_put_backs += put_backs;
-    clock.deepest_face_crossing = clock.deepest_face_crossing.max(deepest);
+    clock.deepest_face_crossing = clock.deepest_face_crossing.max(deepest / *dx);
 }
 
 /// How far past a solid face, in particle spacings, a fluid particle may go before the put-back
@@ -263,53 +288,55 @@ pub const PUT_BACK_DEPTH: f32 = 0.1;
 /// velocity into the solid (relative to the solid's motion). The Riemann wall state normally
 /// keeps fluid dx/2 off a face; where a solid is thinner than the kernel support (a plate one dx
 /// thick) its single particle layer cannot, and without this the water of a dam break streamed
-/// through such a plate.
-/// Returns how many particles it put back (the summary's `wall_put_backs`: the times the wall
-/// physics let fluid through, counted before this net acts) and the deepest any fluid particle
-/// had gone past a face, in spacings (put back or not).
-pub fn keep_fluid_out_of_solids<const D: usize>(st: &mut SphState<D>) -> (u64, f32) {
-    use rayon::prelude::*;
-    let SphState {
-        particles,
-        solids,
-        solid_offsets,
-        scheme,
-        dx,
-        ..
-    } = st;
-    let band = PUT_BACK_DEPTH * *dx;
-    let (pos, vel, kind) = (&mut particles.pos, &mut particles.vel, &particles.kind);
-    let (put_backs, deepest) = pos
-        .par_iter_mut()
-        .zip(vel.par_iter_mut())
-        .zip(kind.par_iter())
-        .with_min_len(1024)
-        .map(|((x, v), k)| {
-            let mut put_back = 0u64;
-            let mut deepest = 0.0f32;
-            if !k.is_fluid() {
-                return (put_back, deepest);
+/// through such a plate. Applied to each fluid particle in the sub-step's last sweep
+/// (`half_kick_density_half_drift`).
+pub struct PutBack<'a, const D: usize> {
+    solids: &'a [SolidInfo<D>],
+    offsets: &'a [Vect<D>],
+    velocities: Vec<Vect<D>>,
+    band: f32,
+}
+
+impl<'a, const D: usize> PutBack<'a, D> {
+    /// The net of `solids` where they are now (displaced by `offsets`, moving as `scheme`
+    /// says), for particles of spacing `dx`.
+    pub fn new(
+        solids: &'a [SolidInfo<D>],
+        offsets: &'a [Vect<D>],
+        scheme: &crate::core::scheme::Scheme<D>,
+        dx: f32,
+    ) -> Self {
+        PutBack {
+            solids,
+            offsets,
+            velocities: scheme.solids.iter().map(|s| s.velocity).collect(),
+            band: PUT_BACK_DEPTH * dx,
+        }
+    }
+
+    /// Puts fluid particle (x, v) back if it is past a face: 1 if it was, and the deepest it
+    /// had gone past any face (put back or not; in metres).
+    #[inline]
+    pub fn apply(&self, x: &mut Vect<D>, v: &mut Vect<D>) -> (u64, f32) {
+        let mut put_back = 0u64;
+        let mut deepest = 0.0f32;
+        for (s, (solid, offset)) in self.solids.iter().zip(self.offsets).enumerate() {
+            let Some((n, depth)) = solid.push_out(*x, *offset) else {
+                continue;
+            };
+            deepest = deepest.max(depth);
+            if depth <= self.band {
+                continue;
             }
-            for (s, (solid, offset)) in solids.iter().zip(solid_offsets.iter()).enumerate() {
-                let Some((n, depth)) = solid.push_out(*x, *offset) else {
-                    continue;
-                };
-                deepest = deepest.max(depth);
-                if depth <= band {
-                    continue;
-                }
-                *x += n * depth;
-                let wall_v = scheme.solids[s].velocity;
-                let vn = (*v - wall_v).dot(n);
-                if vn < 0.0 {
-                    *v -= n * vn;
-                }
-                put_back = 1;
+            *x += n * depth;
+            let vn = (*v - self.velocities[s]).dot(n);
+            if vn < 0.0 {
+                *v -= n * vn;
             }
-            (put_back, deepest)
-        })
-        .reduce(|| (0, 0.0), |a, b| (a.0 + b.0, a.1.max(b.1)));
-    (put_backs, deepest / *dx)
+            put_back = 1;
+        }
+        (put_back, deepest)
+    }
 }
 
 /// Advance the clock by the step just taken.

@@ -51,7 +51,7 @@ pub struct SimClock {
     /// Sum over steps of (fluid particles × acoustic sub-steps).
     #[serde(default)]
     pub fluid_particle_steps: u64,
-    /// How often the last-line put-back ([`crate::sim::stages::keep_fluid_out_of_solids`])
+    /// How often the last-line put-back ([`crate::sim::stages::PutBack`])
     /// found a fluid particle more than its `PUT_BACK_DEPTH` past a solid face: the walls'
     /// physics failed that many times.
     #[serde(default)]
