@@ -1,6 +1,7 @@
 //! Contract (issue 39 item 4): the wider instruction sets change nothing but speed. The pair
 //! loops are compiled three times (src/core/wide.rs): baseline, AVX2 + FMA and AVX-512, the
-//! last two with the momentum and continuity loops in lanes (src/core/lane_rates.rs), and the
+//! last two with the momentum and continuity loops in lanes (src/core/lane_rates/; the AVX-512
+//! form two neighbours a turn), and the
 //! binary takes the widest form the CPU has; `SLUICE_AVX2=1` caps it at AVX2 and
 //! `SLUICE_PORTABLE=1` forces the baseline form with the list loops. Runs of the seed's 2D case
 //! (walls, an obstacle, the paper's C_RL impedance, full dissipation), the Buchner dam break
