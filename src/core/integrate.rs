@@ -168,36 +168,14 @@ pub fn kick_velocity_and_drift<const D: usize>(parts: &mut Particles<D>, dt: f32
         });
 }
 
-/// ρ += dt·dρ/dt (fluid only), then x += drift·v for every particle: the last half kick and
-/// half drift, one sweep.
-pub fn kick_density_and_drift<const D: usize>(parts: &mut Particles<D>, dt: f32, drift: f32) {
-    let Particles {
-        pos,
-        vel,
-        rho,
-        drho,
-        kind,
-        ..
-    } = parts;
-    rho.par_iter_mut()
-        .zip(pos.par_iter_mut())
-        .enumerate()
-        .with_min_len(1024)
-        .for_each(|(i, (r, x))| {
-            if kind[i].is_fluid() {
-                *r += drho[i] * dt;
-            }
-            *x += vel[i] * drift;
-        });
-}
-
-/// [`kick_density_and_drift`], then `after(x, v)` for each fluid particle (the walls' put-back
-/// net), in the same sweep; returns what `after` gave, joined by `join` from `none`, and the
-/// largest c + |v| of a fluid particle as the sweep left it — the next sub-step's Δt
-/// ([`acoustic_dt_at`]) without a sweep and a fork–join of its own. Per particle the same
-/// operations as the three passes one after another, and a maximum does not depend on the order
-/// it is taken in, so the bits are theirs.
-pub fn kick_density_and_drift_then<const D: usize, R: Copy + Send + Sync>(
+/// ρ += dt·dρ/dt (fluid only), then x += drift·v for every particle (the last half kick and half
+/// drift), then `after(x, v)` for each fluid particle (the walls' put-back net), one sweep;
+/// returns what `after` gave, joined by `join` from `none`, and the largest c + |v| of a fluid
+/// particle as the sweep left it — the next sub-step's Δt ([`acoustic_dt_at`]) without a sweep
+/// and a fork–join of its own. Per particle the same operations as the three passes they were,
+/// one after another, and a maximum does not depend on the order it is taken in, so the bits are
+/// theirs.
+pub fn kick_density_and_drift<const D: usize, R: Copy + Send + Sync>(
     parts: &mut Particles<D>,
     dt: f32,
     drift: f32,

@@ -257,7 +257,7 @@ pub fn half_kick_density_half_drift<const D: usize>(
         ..
     } = &mut *st;
     let net = PutBack::new(solids, solid_offsets, scheme, *dx);
-    let ((put_backs, deepest), largest) = integrate::kick_density_and_drift_then(
+    let ((put_backs, deepest), largest) = integrate::kick_density_and_drift(
         particles,
         0.5 * dt.0,
         0.5 * dt.0,
