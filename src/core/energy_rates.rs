@@ -3,7 +3,7 @@
 
 use super::grid::{NeighbourList, Pair};
 use super::particles::Particles;
-use super::rates::{GradH, Peer, gather, peers, solve_pair};
+use super::rates::{GradH, Peer, PeerRecords, gather, solve_pair};
 use super::reconstruction::{OwnStates, PairStates, Reconstructed, gradients_for};
 use super::scheme::Scheme;
 
@@ -20,8 +20,9 @@ pub fn energy_rates<const D: usize>(
     list: &NeighbourList<D>,
     scheme: &Scheme<D>,
     dt: f32,
+    records: &mut PeerRecords<D>,
 ) -> u64 {
-    let peers = peers(parts);
+    let peers = records.pack(parts);
     match gradients_for(&peers, list, scheme) {
         None => energy_with(parts, list, scheme, dt, &peers, &OwnStates),
         Some(g) => {

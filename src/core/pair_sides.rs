@@ -38,22 +38,49 @@ impl<const D: usize> Peer<D> {
 
 /// Packs the particles for a pair loop.
 pub fn peers<const D: usize>(parts: &Particles<D>) -> Vec<Peer<D>> {
-    (0..parts.len())
-        .into_par_iter()
-        .with_min_len(1024)
-        .map(|i| Peer {
-            vel: parts.vel[i],
-            p: parts.pressure[i],
-            rho: parts.rho[i],
-            c: parts.c[i],
-            vol: parts.mass[i] / parts.rho[i],
-            owner: match parts.kind[i] {
-                Kind::Fluid => FLUID,
-                Kind::Air => AIR,
-                Kind::Boundary(o) => o,
-            },
-        })
-        .collect()
+    let mut records = PeerRecords::default();
+    records.pack(parts);
+    records.0
+}
+
+/// The packed records of the pair loops, kept between passes: the two Riemann passes of every
+/// sub-step pack into the same memory instead of a new allocation each, whose first writes
+/// faulted its pages in (8 % of a 2D step, docs/performance.md).
+#[derive(Default)]
+pub struct PeerRecords<const D: usize>(Vec<Peer<D>>);
+
+impl<const D: usize> PeerRecords<D> {
+    /// The particles packed as they are now.
+    pub fn pack(&mut self, parts: &Particles<D>) -> &[Peer<D>] {
+        let blank = Peer {
+            vel: Vect::ZERO,
+            p: 0.0,
+            rho: 0.0,
+            c: 0.0,
+            vol: 0.0,
+            owner: FLUID,
+        };
+        self.0.resize(parts.len(), blank);
+        self.0
+            .par_iter_mut()
+            .enumerate()
+            .with_min_len(1024)
+            .for_each(|(i, peer)| {
+                *peer = Peer {
+                    vel: parts.vel[i],
+                    p: parts.pressure[i],
+                    rho: parts.rho[i],
+                    c: parts.c[i],
+                    vol: parts.mass[i] / parts.rho[i],
+                    owner: match parts.kind[i] {
+                        Kind::Fluid => FLUID,
+                        Kind::Air => AIR,
+                        Kind::Boundary(o) => o,
+                    },
+                }
+            });
+        &self.0
+    }
 }
 
 /// (g − a_w)·(r_w − r_i) for a wall particle of solid `owner` at distance `r` along `e`: the

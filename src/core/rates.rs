@@ -16,7 +16,7 @@ use super::scheme::Scheme;
 use super::vector::Vect;
 use rayon::prelude::*;
 
-pub use super::pair_sides::{Peer, peers, wall_lift};
+pub use super::pair_sides::{Peer, PeerRecords, peers, wall_lift};
 
 /// Solves the pair problem of fluid particle `me` with neighbour `pair` (mirrored if a wall);
 /// returns the interface state, v_i − v*, and V_j.
@@ -167,9 +167,10 @@ pub fn momentum_rates<const D: usize>(
     parts: &mut Particles<D>,
     list: &NeighbourList<D>,
     scheme: &Scheme<D>,
+    records: &mut PeerRecords<D>,
 ) -> u64 {
     let pass = PressureForce {
-        peers: peers(parts),
+        peers: records.pack(parts),
         grad_h: GradH::of(&parts.h, &parts.omega, scheme),
         normals: &parts.normal,
         scheme,
@@ -202,7 +203,7 @@ fn momentum_reconstructed<const D: usize>(
 
 /// What the pressure term of the momentum equation reads, gathered once per pass.
 pub(super) struct PressureForce<'a, const D: usize> {
-    pub(super) peers: Vec<Peer<D>>,
+    pub(super) peers: &'a [Peer<D>],
     pub(super) grad_h: Option<GradH<'a>>,
     pub(super) normals: &'a [Vect<D>],
     pub(super) scheme: &'a Scheme<D>,
@@ -259,8 +260,9 @@ pub fn continuity_rates<const D: usize>(
     parts: &mut Particles<D>,
     list: &NeighbourList<D>,
     scheme: &Scheme<D>,
+    records: &mut PeerRecords<D>,
 ) -> u64 {
-    let peers = peers(parts);
+    let peers = records.pack(parts);
     if list.groups.is_built() {
         return continuity_lanes(&mut parts.drho, &parts.correction, &peers, &parts.normal, list, scheme);
     }

@@ -37,7 +37,7 @@ pub fn pressure_forces_of_walls<const D: usize>(
     part: LoadPart,
 ) -> Vec<(usize, Vect<D>)> {
     let pass = PressureForce {
-        peers: peers(parts),
+        peers: &peers(parts),
         grad_h: GradH::of(&parts.h, &parts.omega, scheme),
         normals: &parts.normal,
         scheme,

@@ -409,7 +409,8 @@ fn energy_equation<const D: usize>(
     dt: Res<super::sets::SubstepDt>,
 ) {
     let st = &mut *st;
-    work.energy_pairs += energy_rates(&mut st.particles, &st.neighbours, &st.scheme, dt.0);
+    work.energy_pairs +=
+        energy_rates(&mut st.particles, &st.neighbours, &st.scheme, dt.0, &mut st.peer_records);
 }
 
 /// Copies each solid's prescribed velocity onto its boundary particles (and into the scheme).

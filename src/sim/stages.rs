@@ -35,6 +35,7 @@ pub fn new_state<const D: usize>(scene: &SceneSpec) -> SphState<D> {
         lattice_anchor: None,
         copies: Vec::new(),
         initial_energy: None,
+        peer_records: Default::default(),
     };
     rebuild_lists(&mut st);
     disordered_start_masses(scene, &mut st);
@@ -207,7 +208,8 @@ pub fn riemann_momentum<const D: usize>(
         return dev.stages.momentum();
     }
     let st = &mut *st;
-    work.pressure_pairs += momentum_rates(&mut st.particles, &st.neighbours, &st.scheme);
+    work.pressure_pairs +=
+        momentum_rates(&mut st.particles, &st.neighbours, &st.scheme, &mut st.peer_records);
 }
 
 /// v += Δt·dv/dt, then the first half drift.
@@ -232,7 +234,8 @@ pub fn riemann_continuity<const D: usize>(
         return dev.stages.continuity();
     }
     let st = &mut *st;
-    work.pressure_pairs += continuity_rates(&mut st.particles, &st.neighbours, &st.scheme);
+    work.pressure_pairs +=
+        continuity_rates(&mut st.particles, &st.neighbours, &st.scheme, &mut st.peer_records);
 }
 
 /// ρ += ½Δt·dρ/dt, second half drift, then the put-back net, in one sweep that also measures

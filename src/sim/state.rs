@@ -2,6 +2,7 @@
 
 use crate::core::grid::{CellGrid, NeighbourList};
 use crate::core::particles::Particles;
+use crate::core::rates::PeerRecords;
 use crate::core::scheme::Scheme;
 use crate::core::vector::Vect;
 use crate::geometry::solid::SolidInfo;
@@ -33,6 +34,8 @@ pub struct SphState<const D: usize> {
     pub copies: Vec<u32>,
     /// Initial total energy, for the drift diagnostic.
     pub initial_energy: Option<f64>,
+    /// The Riemann passes' packed particle records, reused from pass to pass (no state).
+    pub peer_records: PeerRecords<D>,
 }
 
 /// Simulated time and step counts.
