@@ -3,11 +3,12 @@
 
 use super::grid::{CellGroups, Group, Near, NeighbourList};
 use super::kernel::Kernel;
-use super::lane_rates::{GroupAt, LaneRate, run_groups, two_per_turn};
-use super::lanes::{F8, LANES, Real};
+use super::lane_rates::{GroupAt, LaneRate, Wide, run_widest, turns};
+use super::lanes::{F8, LANES, Real, Turn};
 use super::particles::Particles;
 use super::vector::Mat;
 use rayon::prelude::*;
+use std::marker::PhantomData;
 
 /// Below this mean eigenvalue λ = det(M)^(1/D) the raw inverse is not trusted at all: a particle on
 /// a flat free surface has λ ≈ 0.5, and inverting there amplifies noise instead of fixing consistency.
@@ -49,35 +50,39 @@ pub fn blended_inverse<const D: usize>(m: &Mat<D>) -> Mat<D> {
     }
 }
 
-/// [`moment_matrix`] of eight particles in lanes (src/core/lane_rates/), then each one's B:
-/// the list loop's operations in its order, so the same bits.
-struct MomentLanes<'a, const D: usize> {
+/// [`moment_matrix`] of eight particles in lanes (src/core/lane_rates/), one or two neighbours
+/// a turn (`V`), then each one's B: the list loop's operations in its order, so the same bits.
+struct MomentLanes<'a, V, const D: usize> {
     parts: &'a Particles<D>,
     groups: &'a CellGroups<D>,
     kernel: &'a Kernel,
+    turn: PhantomData<fn() -> V>,
 }
 
-impl<const D: usize> LaneRate<D> for MomentLanes<'_, D> {
+impl<V: Turn, const D: usize> LaneRate<D> for MomentLanes<'_, V, D> {
     type Out = Mat<D>;
     #[inline(always)]
     #[allow(clippy::needless_range_loop)]
     fn rate(&self, group: &Group, near: Near) -> [Mat<D>; LANES] {
         let parts = self.parts;
-        let at = GroupAt::new(self.groups, group);
-        let zero = F8::splat(0.0);
-        let mut m = [[zero; D]; D];
-        two_per_turn(
+        let at = GroupAt::<V, D>::new(self.groups, group);
+        let vol = |j: u32| parts.mass[j as usize] / parts.rho[j as usize];
+        let mut m = [[F8::splat(0.0); D]; D];
+        turns::<V, _>(
             near,
+            |_, _| true,
             #[inline(always)]
-            |j, hits| at.neighbour(self.groups, self.kernel, j, hits),
+            |a, b| {
+                let n = at.neighbours(self.groups, self.kernel, a, b);
+                let s = V::of_two(vol(a.0), vol(b.0)) * n.r * n.dw;
+                (n, s)
+            },
             #[inline(always)]
-            |n| {
-                let j = n.j as usize;
-                let s = F8::splat(parts.mass[j] / parts.rho[j]) * n.r * n.dw;
+            |(n, s)| {
                 for a in 0..D {
                     for b in 0..D {
-                        let term = n.unit[a] * n.unit[b] * s;
-                        m[a][b] = m[a][b] + F8::select(n.hit, term, zero);
+                        let term = n.unit[a] * n.unit[b] * *s;
+                        m[a][b] = V::add_in_order(m[a][b], V::select(n.hit, term, V::splat(0.0)));
                     }
                 }
             },
@@ -107,12 +112,19 @@ pub fn update_correction<const D: usize>(
     let mut out = std::mem::take(&mut parts.correction);
     if list.groups.is_built() {
         let groups = &list.groups;
-        let pass = MomentLanes {
+        let narrow = MomentLanes::<F8, D> {
             parts,
             groups,
             kernel,
+            turn: PhantomData,
         };
-        run_groups(&mut out, Some(Mat::IDENTITY), groups, &pass);
+        let wide = MomentLanes::<Wide, D> {
+            parts,
+            groups,
+            kernel,
+            turn: PhantomData,
+        };
+        run_widest(&mut out, Some(Mat::IDENTITY), groups, &narrow, &wide);
         parts.correction = out;
         return list.pair_count() as u64;
     }

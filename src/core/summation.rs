@@ -4,14 +4,15 @@
 //! integrating the continuity equation drifts from the particles' actual spacing.
 
 use super::grid::{CellGroups, Group, Near, NeighbourList};
-use super::lane_rates::{GroupAt, LaneRate, run_groups, two_per_turn};
-use super::lanes::{F8, LANES, Real};
+use super::lane_rates::{GroupAt, LaneRate, Wide, run_widest, turns};
+use super::lanes::{F8, LANES, Real, Turn};
 use super::pair_sides::wall_lift_of;
 use super::particles::{Kind, Particles};
 use super::rates::wall_lift;
 use super::riemann::WallPressure;
 use super::scheme::Scheme;
 use rayon::prelude::*;
+use std::marker::PhantomData;
 
 /// ρ_i ← max(ρ_sum, ρ0) for liquids, ρ_sum for gases (the caller refreshes p and c), where the
 /// wall particles in i's support carry i's own mirrored state, as in the pair loops: a wall
@@ -40,14 +41,23 @@ pub fn reinitialise_density<const D: usize>(
     if list.groups.is_built() {
         let groups = &list.groups;
         let mut rho = parts.rho.clone();
-        let pass = SummationLanes {
+        let narrow = SummationLanes::<F8, D> {
             parts,
             groups,
             scheme,
             floor,
             clamped,
+            turn: PhantomData,
         };
-        run_groups(&mut rho, None, groups, &pass);
+        let wide = SummationLanes::<Wide, D> {
+            parts,
+            groups,
+            scheme,
+            floor,
+            clamped,
+            turn: PhantomData,
+        };
+        run_widest(&mut rho, None, groups, &narrow, &wide);
         parts.rho = rho;
         return list.pair_count() as u64;
     }
@@ -87,46 +97,57 @@ pub fn reinitialise_density<const D: usize>(
     list.pair_count() as u64
 }
 
-/// [`reinitialise_density`] in lanes (src/core/lane_rates/), one phase: the list loop's
-/// operations in its order, so the same bits.
-struct SummationLanes<'a, const D: usize> {
+/// [`reinitialise_density`] in lanes (src/core/lane_rates/), one phase, one or two neighbours a
+/// turn (`V`): the list loop's operations in its order, so the same bits.
+struct SummationLanes<'a, V, const D: usize> {
     parts: &'a Particles<D>,
     groups: &'a CellGroups<D>,
     scheme: &'a Scheme<D>,
     floor: f32,
     clamped: bool,
+    turn: PhantomData<fn() -> V>,
 }
 
-impl<const D: usize> LaneRate<D> for SummationLanes<'_, D> {
+impl<V: Turn, const D: usize> LaneRate<D> for SummationLanes<'_, V, D> {
     type Out = f32;
     #[inline(always)]
     fn rate(&self, group: &Group, near: Near) -> [f32; LANES] {
         let (parts, scheme, k) = (self.parts, self.scheme, F8::splat);
         let kernel = &scheme.kernel;
-        let at = GroupAt::new(self.groups, group);
+        let at = GroupAt::<V, D>::new(self.groups, group);
         let w0 = kernel.value(0.0);
         let (mass, old, c) = (&parts.mass, &parts.rho, &parts.c);
         let c_i = at.load(|i| c[i]);
-        let inv_c2 = k(1.0) / (c_i * c_i);
+        let inv_c2 = V::own(k(1.0) / (c_i * c_i));
         let (mass_i, old_i) = (at.load(|i| mass[i]), at.load(|i| old[i]));
         let mut sum = mass_i * k(w0);
         let mut wall_weight = k(0.0);
-        two_per_turn(
+        // Two neighbours share a turn if one branch serves both: both fluid, or both walls of
+        // one solid (its lift).
+        let kind = |j: u32| parts.kind[j as usize];
+        turns::<V, _>(
             near,
             #[inline(always)]
-            |j, hits| at.neighbour(self.groups, kernel, j, hits),
+            |a, b| kind(a) == kind(b),
             #[inline(always)]
-            |n| {
-                let j = n.j as usize;
+            |a, b| (at.neighbours(self.groups, kernel, a, b), b.0),
+            #[inline(always)]
+            |(n, b)| {
+                let (a, b) = (n.j as usize, *b as usize);
                 let w = kernel.value_of(n.r);
-                match parts.kind[j] {
-                    Kind::Fluid => sum = sum + F8::select(n.hit, k(mass[j]) * w, k(0.0)),
+                let zero = V::splat(0.0);
+                match parts.kind[a] {
+                    Kind::Fluid => {
+                        let term = V::of_two(mass[a], mass[b]) * w;
+                        sum = V::add_in_order(sum, V::select(n.hit, term, zero));
+                    }
                     Kind::Air => {}
                     Kind::Boundary(owner) => {
                         let lift = wall_lift_of(scheme, owner, &n.unit, n.r);
-                        let lift = if self.clamped { lift.max(k(0.0)) } else { lift };
-                        let term = k(mass[j] / old[j]) * (k(1.0) + lift * inv_c2) * w;
-                        wall_weight = wall_weight + F8::select(n.hit, term, k(0.0));
+                        let lift = if self.clamped { lift.max(zero) } else { lift };
+                        let vol = V::of_two(mass[a] / old[a], mass[b] / old[b]);
+                        let term = vol * (V::splat(1.0) + lift * inv_c2) * w;
+                        wall_weight = V::add_in_order(wall_weight, V::select(n.hit, term, zero));
                     }
                 }
             },

@@ -9,13 +9,14 @@
 //! the law of the wall's viscosity instead (`log_law_viscosity`).
 
 use super::grid::{CellGroups, Group, Near, NeighbourList};
-use super::lane_rates::{GroupAt, LaneRate, run_groups, scaled_vects, two_per_turn};
-use super::lanes::{F8, LANES, Real, lanes_of};
+use super::lane_rates::{GroupAt, LaneRate, Wide, run_widest, scaled_vects, turns};
+use super::lanes::{F8, LANES, Real, Turn, lanes_of};
 use super::particles::{Kind, Particles};
 use super::scheme::{CLOSE_PAIR, Scheme, TurbulenceModel};
 use super::turbulence::wall_friction;
 use super::vector::Vect;
 use rayon::prelude::*;
+use std::marker::PhantomData;
 
 /// Writes the viscous acceleration into `acc_prior`. Returns pair evaluations.
 pub fn viscous_acceleration<const D: usize>(
@@ -32,13 +33,21 @@ pub fn viscous_acceleration<const D: usize>(
     let eps = CLOSE_PAIR * scheme.h();
     let mut out = std::mem::take(&mut parts.acc_prior);
     if list.groups.is_built() && scheme.turbulence.is_none() {
-        let pass = ViscousLanes {
+        let narrow = ViscousLanes::<F8, D> {
             parts,
             groups: &list.groups,
             scheme,
             eps,
+            turn: PhantomData,
         };
-        run_groups(&mut out, Some(Vect::ZERO), &list.groups, &pass);
+        let wide = ViscousLanes::<Wide, D> {
+            parts,
+            groups: &list.groups,
+            scheme,
+            eps,
+            turn: PhantomData,
+        };
+        run_widest(&mut out, Some(Vect::ZERO), &list.groups, &narrow, &wide);
         parts.acc_prior = out;
         return list.pair_count() as u64;
     }
@@ -107,54 +116,67 @@ pub fn viscous_acceleration<const D: usize>(
     list.pair_count() as u64
 }
 
-/// [`viscous_acceleration`] in lanes (src/core/lane_rates/), for one phase without
-/// `Turbulence` (every pair's viscosity the mean of its two, a wall's the fluid particle's own):
-/// the list loop's operations in its order, so the same bits.
-struct ViscousLanes<'a, const D: usize> {
+/// [`viscous_acceleration`] in lanes (src/core/lane_rates/), one or two neighbours a turn
+/// (`V`), for one phase without `Turbulence` (every pair's viscosity the mean of its two, a
+/// wall's the fluid particle's own): the list loop's operations in its order, so the same bits.
+struct ViscousLanes<'a, V, const D: usize> {
     parts: &'a Particles<D>,
     groups: &'a CellGroups<D>,
     scheme: &'a Scheme<D>,
     eps: f32,
+    turn: PhantomData<fn() -> V>,
 }
 
-impl<const D: usize> LaneRate<D> for ViscousLanes<'_, D> {
+impl<V: Turn, const D: usize> LaneRate<D> for ViscousLanes<'_, V, D> {
     type Out = Vect<D>;
     #[inline(always)]
     #[allow(clippy::needless_range_loop)]
     fn rate(&self, group: &Group, near: Near) -> [Vect<D>; LANES] {
         let (parts, scheme) = (self.parts, self.scheme);
-        let at = GroupAt::new(self.groups, group);
-        let (mu, zero) = (scheme.viscosity, F8::splat(0.0));
+        let at = GroupAt::<V, D>::new(self.groups, group);
+        let mu = scheme.viscosity;
         let v_i: [F8; D] = lanes_of(|k| at.load(|i| parts.vel[i][k]));
         let rho_i = at.load(|i| parts.rho[i]);
         let mu_i = F8::splat(scheme.viscosity_of(Kind::Fluid))
             + rho_i * at.load(|i| parts.eddy_viscosity[i]);
-        let w_i = mu_i / F8::splat(2.0 * mu);
-        let mut sum = [zero; D];
-        two_per_turn(
+        let w_i = V::own(mu_i / F8::splat(2.0 * mu));
+        let vi: [V; D] = lanes_of(#[inline(always)] |d| V::own(v_i[d]));
+        let wall = |j: u32| matches!(parts.kind[j as usize], Kind::Boundary(_));
+        let w_of = |j: u32| {
+            let j = j as usize;
+            (scheme.viscosity_of(parts.kind[j]) + parts.rho[j] * parts.eddy_viscosity[j])
+                / (2.0 * mu)
+        };
+        let mut sum = [F8::splat(0.0); D];
+        turns::<V, _>(
             near,
             #[inline(always)]
-            |j, hits| at.neighbour(self.groups, &scheme.kernel, j, hits),
+            |a, b| wall(a) == wall(b),
             #[inline(always)]
-            |n| {
-                let j = n.j as usize;
-                let k = F8::splat(parts.volume(j)) * n.dw / (n.r + F8::splat(self.eps));
-                let v_j = parts.vel[j];
-                if let Kind::Boundary(_) = parts.kind[j] {
-                    let f = F8::splat(2.0) * w_i * k;
+            |a, b| {
+                let n = at.neighbours(self.groups, &scheme.kernel, a, b);
+                let vol = V::of_two(parts.volume(a.0 as usize), parts.volume(b.0 as usize));
+                let k = vol * n.dw / (n.r + V::splat(self.eps));
+                let (va, vb) = (parts.vel[a.0 as usize], parts.vel[b.0 as usize]);
+                let mut term = [V::splat(0.0); D];
+                if wall(a.0) {
+                    let f = V::splat(2.0) * w_i * k;
                     for d in 0..D {
-                        let rel = v_i[d] - (F8::splat(v_j[d] * 2.0) - v_i[d]);
-                        sum[d] = sum[d] + F8::select(n.hit, rel * f, zero);
+                        let v_j2 = V::of_two(va[d] * 2.0, vb[d] * 2.0);
+                        term[d] = (vi[d] - (v_j2 - vi[d])) * f;
                     }
                 } else {
-                    let w_j = (scheme.viscosity_of(parts.kind[j])
-                        + parts.rho[j] * parts.eddy_viscosity[j])
-                        / (2.0 * mu);
-                    let f = (w_i + F8::splat(w_j)) * k;
+                    let f = (w_i + V::of_two(w_of(a.0), w_of(b.0))) * k;
                     for d in 0..D {
-                        let rel = v_i[d] - F8::splat(v_j[d]);
-                        sum[d] = sum[d] + F8::select(n.hit, rel * f, zero);
+                        term[d] = (vi[d] - V::of_two(va[d], vb[d])) * f;
                     }
+                }
+                (n.hit, term)
+            },
+            #[inline(always)]
+            |(hit, term)| {
+                for d in 0..D {
+                    sum[d] = V::add_in_order(sum[d], V::select(*hit, term[d], V::splat(0.0)));
                 }
             },
         );

@@ -9,11 +9,8 @@
 
 mod pass;
 
-pub(crate) use pass::{GroupAt, LaneNeighbour, LaneRate, run_groups, scaled_vects, two_per_turn};
-use pass::run_groups_in;
+pub(crate) use pass::{GroupAt, LaneNeighbour, LaneRate, Wide, run_widest, scaled_vects, turns};
 use super::grid::{CellGroups, Group, Near, NeighbourList};
-#[cfg(target_arch = "x86_64")]
-use super::lanes::F16;
 use super::lanes::{F8, LANES, Real, Turn, lanes_of};
 use super::pair_sides::{Other, Own, Peer, dot, pair_sides, relative_velocity};
 use super::reconstruction::Reconstruction;
@@ -158,41 +155,23 @@ impl<const D: usize> Inputs<'_, D> {
         }
     }
 
-    /// Calls `add` for each turn of the group's lanes with the neighbours in `near`, in order:
-    /// with [`F8`] two turns of one neighbour in flight, with `F16` one turn of two neighbours
-    /// of one kind (a neighbour whose next is of another kind takes a turn alone, its second
-    /// copy of the lanes hitting nothing).
+    /// Calls `add` for each turn of the group's lanes with the neighbours in `near`, in order
+    /// ([`turns`]).
     #[inline(always)]
     fn for_each_pair<V: Turn>(
         &self,
         g: &GroupLanes<V, D>,
         near: Near,
-        mut add: impl FnMut(&LanePair<V, D>),
+        add: impl FnMut(&LanePair<V, D>),
     ) {
-        if V::NEIGHBOURS == 1 {
-            return two_per_turn(
-                near,
-                #[inline(always)]
-                |j, hits| self.solve(g, (j, hits), (j, 0)),
-                add,
-            );
-        }
-        let n = near.js.len();
-        let (js, hits) = (near.js, &near.hits[..n]);
-        // One turn in flight: two (as the one-neighbour form keeps two pairs) ran at 0.86× in
-        // 2D and 0.77× in 3D (docs/performance.md), its state no longer in registers.
-        let mut k = 0;
-        while k < n {
-            let a = (js[k], hits[k]);
-            let b = if k + 1 < n && self.same_kind(js[k], js[k + 1]) {
-                k += 2;
-                (js[k - 1], hits[k - 1])
-            } else {
-                k += 1;
-                (a.0, 0)
-            };
-            add(&self.solve(g, a, b));
-        }
+        turns::<V, _>(
+            near,
+            #[inline(always)]
+            |a, b| self.same_kind(a, b),
+            #[inline(always)]
+            |a, b| self.solve(g, a, b),
+            add,
+        )
     }
 }
 /// What both lane passes read.
@@ -228,42 +207,6 @@ impl<V: Turn, const D: usize> LaneRate<D> for Momentum<'_, V, D> {
         scaled_vects(&force, f)
     }
 }
-/// The turn of two neighbours where there is one (x86-64 with AVX-512, chosen at run time),
-/// else of one.
-#[cfg(target_arch = "x86_64")]
-type Wide = F16;
-#[cfg(not(target_arch = "x86_64"))]
-type Wide = F8;
-
-/// Whether the Riemann lane passes take two neighbours a turn: where the AVX-512 form runs
-/// (and, in this module's tests, unless a test asks for the one-neighbour turns).
-fn two_neighbour_turns() -> bool {
-    let on = super::wide::form() == super::wide::Form::Avx512;
-    #[cfg(test)]
-    let on = on && !tests::ONE_NEIGHBOUR_TURNS.with(|c| c.get());
-    on
-}
-
-/// Runs a Riemann lane pass in its widest turn: two neighbours a turn (`F16`) where
-/// src/core/wide.rs runs the AVX-512 form, one (`F8`) elsewhere. The same bits either way.
-fn run_riemann<const D: usize, T: Copy + Send + Sync, R8, R16>(
-    out: &mut [T],
-    rest: T,
-    groups: &CellGroups<D>,
-    narrow: R8,
-    wide: R16,
-) where
-    R8: LaneRate<D, Out = T>,
-    R16: LaneRate<D, Out = T>,
-{
-    #[cfg(target_arch = "x86_64")]
-    if two_neighbour_turns() {
-        return run_groups_in::<F16, D, R16>(out, Some(rest), groups, &wide);
-    }
-    let _ = &wide;
-    run_groups_in::<F8, D, R8>(out, Some(rest), groups, &narrow)
-}
-
 /// [`super::rates::momentum_rates`] in lanes: dv/dt = −(2·scale/ρ_i) Σ_j V_j p* dw e_ij.
 pub(super) fn momentum_lanes<const D: usize>(
     acc: &mut [Vect<D>],
@@ -279,12 +222,12 @@ pub(super) fn momentum_lanes<const D: usize>(
         normals,
         scheme,
     };
-    run_riemann(
+    run_widest(
         acc,
-        Vect::ZERO,
+        Some(Vect::ZERO),
         groups,
-        Momentum::<F8, D>(inputs, PhantomData),
-        Momentum::<Wide, D>(inputs, PhantomData),
+        &Momentum::<F8, D>(inputs, PhantomData),
+        &Momentum::<Wide, D>(inputs, PhantomData),
     );
     list.pair_count() as u64
 }
@@ -352,7 +295,7 @@ pub(super) fn continuity_lanes<const D: usize>(
         correction,
         turn: PhantomData,
     };
-    run_riemann(drho, 0.0, groups, narrow, wide);
+    run_widest(drho, Some(0.0), groups, &narrow, &wide);
     list.pair_count() as u64
 }
 

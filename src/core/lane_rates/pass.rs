@@ -1,7 +1,7 @@
 //! What every lane pass shares (the Riemann passes here, viscosity, the kernel correction and
 //! density reinitialisation): a group's lanes and a turn's neighbours as the lanes see them, the
-//! loop of two pairs in flight, and a pass run over all groups in parallel in the instruction-set
-//! form its vector needs.
+//! loop over a group's turns (two pairs in flight, or two neighbours a turn), and a pass run over
+//! all groups in parallel in the instruction-set form its vector needs.
 
 #![allow(clippy::needless_range_loop)]
 
@@ -9,6 +9,8 @@ use crate::core::grid::{
     CellGroups, Group, GroupChunk, Near, lane_geometry, lane_offsets_to, lane_positions,
 };
 use crate::core::kernel::Kernel;
+#[cfg(target_arch = "x86_64")]
+use crate::core::lanes::F16;
 use crate::core::lanes::{F8, LANES, Turn, lanes_of};
 use crate::core::vector::Vect;
 use rayon::prelude::*;
@@ -73,20 +75,6 @@ impl<'g, V: Turn, const D: usize> GroupAt<'g, V, D> {
             unit,
         }
     }
-}
-
-impl<const D: usize> GroupAt<'_, F8, D> {
-    /// Neighbour `j`, a pair of the lanes `hits` (bit k: lane k), as the lanes see it.
-    #[inline(always)]
-    pub(crate) fn neighbour(
-        &self,
-        groups: &CellGroups<D>,
-        kernel: &Kernel,
-        j: u32,
-        hits: u8,
-    ) -> LaneNeighbour<F8, D> {
-        self.neighbours(groups, kernel, (j, hits), (j, 0))
-    }
 
     /// The lanes' values of a per-particle array.
     #[inline(always)]
@@ -103,7 +91,7 @@ impl<const D: usize> GroupAt<'_, F8, D> {
 /// so the core overlaps them. A neighbour of no lane adds an exact zero everywhere (a sum from
 /// +0 is never −0), so every lane's sum is its list's.
 #[inline(always)]
-pub(crate) fn two_per_turn<P>(
+fn two_per_turn<P>(
     near: Near,
     mut pair: impl FnMut(u32, u8) -> P,
     mut add: impl FnMut(&P),
@@ -122,6 +110,44 @@ pub(crate) fn two_per_turn<P>(
     }
 }
 
+/// `add(pair(a, b))` for each turn of a group's lanes with the neighbours in `near`, in order:
+/// with [`F8`] one neighbour a turn (`b` is `a` hitting no lane), two turns in flight
+/// ([`two_per_turn`]); with `F16` two neighbours a turn where the next one is of the same kind
+/// (`same_kind`: the same branch of the pair formula for both), else one alone, its second copy
+/// of the lanes hitting nothing.
+#[inline(always)]
+pub(crate) fn turns<V: Turn, P>(
+    near: Near,
+    same_kind: impl Fn(u32, u32) -> bool,
+    mut pair: impl FnMut((u32, u8), (u32, u8)) -> P,
+    mut add: impl FnMut(&P),
+) {
+    if V::NEIGHBOURS == 1 {
+        return two_per_turn(
+            near,
+            #[inline(always)]
+            |j, hits| pair((j, hits), (j, 0)),
+            add,
+        );
+    }
+    let n = near.js.len();
+    let (js, hits) = (near.js, &near.hits[..n]);
+    // One turn in flight: two (as the one-neighbour form keeps two pairs) ran at 0.86× in
+    // 2D and 0.77× in 3D (docs/performance.md), its state no longer in registers.
+    let mut k = 0;
+    while k < n {
+        let a = (js[k], hits[k]);
+        let b = if k + 1 < n && same_kind(js[k], js[k + 1]) {
+            k += 2;
+            (js[k - 1], hits[k - 1])
+        } else {
+            k += 1;
+            (a.0, 0)
+        };
+        add(&pair(a, b));
+    }
+}
+
 /// A rate computed eight lanes at a time: each group's lanes' values from its neighbours.
 /// A trait, not a closure: a closure reached through a reference is compiled out of line, in
 /// the baseline instruction set, where the AVX form's operations are calls.
@@ -130,19 +156,10 @@ pub(crate) trait LaneRate<const D: usize>: Sync {
     fn rate(&self, group: &Group, near: Near) -> [Self::Out; LANES];
 }
 
-/// Runs `pass` for every group in parallel, each lane's value into its particle's slot of `out`;
-/// the other particles' (boundary particles) get `rest`, or keep their value if `None`.
-pub(crate) fn run_groups<const D: usize, R: LaneRate<D>>(
-    out: &mut [R::Out],
-    rest: Option<R::Out>,
-    groups: &CellGroups<D>,
-    pass: &R,
-) {
-    run_groups_in::<F8, D, R>(out, rest, groups, pass)
-}
-
-/// [`run_groups`] in the instruction-set form of `V` (for a pass whose turns are `V`'s).
-pub(super) fn run_groups_in<V: Turn, const D: usize, R: LaneRate<D>>(
+/// Runs `pass` for every group in parallel, in the instruction-set form of `V` (a pass whose
+/// turns are `V`'s), each lane's value into its particle's slot of `out`; the other particles'
+/// (boundary particles) get `rest`, or keep their value if `None`.
+fn run_groups_in<V: Turn, const D: usize, R: LaneRate<D>>(
     out: &mut [R::Out],
     rest: Option<R::Out>,
     groups: &CellGroups<D>,
@@ -177,6 +194,43 @@ fn run_chunk<const D: usize, R: LaneRate<D>>(
             out[group.lanes[k] as usize - chunk.lo] = v[k];
         }
     }
+}
+
+/// The turn of two neighbours where there is one (x86-64 with AVX-512, chosen at run time),
+/// else of one.
+#[cfg(target_arch = "x86_64")]
+pub(crate) type Wide = F16;
+#[cfg(not(target_arch = "x86_64"))]
+pub(crate) type Wide = F8;
+
+/// Whether the lane passes take two neighbours a turn: where the AVX-512 form runs (and, in
+/// the lane passes' tests, unless a test asks for the one-neighbour turns).
+fn two_neighbour_turns() -> bool {
+    let on = crate::core::wide::form() == crate::core::wide::Form::Avx512;
+    #[cfg(test)]
+    let on = on && !super::tests::ONE_NEIGHBOUR_TURNS.with(|c| c.get());
+    on
+}
+
+/// A lane pass over every group ([`run_groups_in`]) in the widest turn: `wide` (two neighbours a turn, `F16`) where
+/// src/core/wide.rs runs the AVX-512 form, `narrow` (one, `F8`) elsewhere; the same pass over
+/// either, so the same bits.
+pub(crate) fn run_widest<const D: usize, T: Copy + Send + Sync, R8, R16>(
+    out: &mut [T],
+    rest: Option<T>,
+    groups: &CellGroups<D>,
+    narrow: &R8,
+    wide: &R16,
+) where
+    R8: LaneRate<D, Out = T>,
+    R16: LaneRate<D, Out = T>,
+{
+    #[cfg(target_arch = "x86_64")]
+    if two_neighbour_turns() {
+        return run_groups_in::<F16, D, R16>(out, rest, groups, wide);
+    }
+    let _ = wide;
+    run_groups_in::<F8, D, R8>(out, rest, groups, narrow)
 }
 
 /// Each lane's vector `v·f`, the lanes taken apart into one `Vect` per particle.

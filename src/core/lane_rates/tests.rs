@@ -8,7 +8,7 @@
 //! kernels and a lattice-normalised gradient, with random kernel corrections; (3) a build of
 //! groups alone keeps no records, the same groups and the lists' pair count, and its lane rates
 //! are the same; (4) viscosity (random eddy viscosities), the kernel correction and density
-//! reinitialisation from groups alone equal the list loops'. Bitwise, not a
+//! reinitialisation from groups alone equal the list loops', in both turns. Bitwise, not a
 //! tolerance: every lane operation is the scalar one (src/core/lanes/). Where this CPU has no
 //! AVX2 the lane form does not run and the test says so.
 //! Broken once each (2026-12-24): the lane continuity's B·e taken with B transposed → (2) fails
@@ -32,7 +32,7 @@ use crate::core::scheme::SolidMotion;
 const DX: f32 = 0.01;
 
 thread_local! {
-    /// Set: the Riemann lane passes take one neighbour a turn even where AVX-512 runs.
+    /// Set: the lane passes take one neighbour a turn even where AVX-512 runs.
     pub(super) static ONE_NEIGHBOUR_TURNS: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
 }
 
@@ -220,10 +220,10 @@ fn check<const D: usize>(n: usize) {
             let form = format!("{form}, {turn}");
             ONE_NEIGHBOUR_TURNS.with(|c| c.set(one));
             let (mut p, mut q) = (p.clone(), q.clone());
-            momentum_rates(&mut p, &lists, &scheme);
-            momentum_rates(&mut q, list, &scheme);
-            continuity_rates(&mut p, &lists, &scheme);
-            continuity_rates(&mut q, list, &scheme);
+            momentum_rates(&mut p, &lists, &scheme, &mut Default::default());
+            momentum_rates(&mut q, list, &scheme, &mut Default::default());
+            continuity_rates(&mut p, &lists, &scheme, &mut Default::default());
+            continuity_rates(&mut q, list, &scheme, &mut Default::default());
             ONE_NEIGHBOUR_TURNS.with(|c| c.set(false));
             for i in 0..p.len() {
                 for d in 0..D {
@@ -259,28 +259,33 @@ fn once_per_step_passes<const D: usize>(
 ) {
     let mut scheme = scheme.clone();
     scheme.viscosity = 0.05;
-    let (mut a, mut b) = (p.clone(), p.clone());
+    let mut a = p.clone();
     viscous_acceleration(&mut a, lists, &scheme);
-    viscous_acceleration(&mut b, bare, &scheme);
     update_correction(&mut a, lists, &scheme.kernel);
-    update_correction(&mut b, bare, &scheme.kernel);
     reinitialise_density(&mut a, lists, &scheme);
-    reinitialise_density(&mut b, bare, &scheme);
     let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
-    for i in 0..p.len() {
-        assert_eq!(
-            bits(&a.acc_prior[i].0),
-            bits(&b.acc_prior[i].0),
-            "{name}: viscous dv/dt of {i}"
-        );
-        for r in 0..D {
+    for (turn, one) in [("one neighbour a turn", true), ("two a turn", false)] {
+        ONE_NEIGHBOUR_TURNS.with(|c| c.set(one));
+        let mut b = p.clone();
+        viscous_acceleration(&mut b, bare, &scheme);
+        update_correction(&mut b, bare, &scheme.kernel);
+        reinitialise_density(&mut b, bare, &scheme);
+        ONE_NEIGHBOUR_TURNS.with(|c| c.set(false));
+        for i in 0..p.len() {
             assert_eq!(
-                bits(&a.correction[i].0[r]),
-                bits(&b.correction[i].0[r]),
-                "{name}: B of {i}"
+                bits(&a.acc_prior[i].0),
+                bits(&b.acc_prior[i].0),
+                "{name}, {turn}: viscous dv/dt of {i}"
             );
+            for r in 0..D {
+                assert_eq!(
+                    bits(&a.correction[i].0[r]),
+                    bits(&b.correction[i].0[r]),
+                    "{name}, {turn}: B of {i}"
+                );
+            }
+            assert_eq!(a.rho[i].to_bits(), b.rho[i].to_bits(), "{name}, {turn}: ρ of {i}");
         }
-        assert_eq!(a.rho[i].to_bits(), b.rho[i].to_bits(), "{name}: ρ of {i}");
     }
     // Not vacuous: each pass moved something away from its trivial value.
     assert!(a.acc_prior.iter().any(|v| v.norm() > 0.0), "{name}: viscosity");
