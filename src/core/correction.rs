@@ -3,12 +3,11 @@
 
 use super::grid::{CellGroups, Group, Near, NeighbourList};
 use super::kernel::Kernel;
-use super::lane_rates::{GroupAt, LaneRate, Wide, run_widest, turns};
+use super::lane_rates::{GroupAt, LaneRate, run_widest, turns};
 use super::lanes::{F8, LANES, Real, Turn};
 use super::particles::Particles;
 use super::vector::Mat;
 use rayon::prelude::*;
-use std::marker::PhantomData;
 
 /// Below this mean eigenvalue λ = det(M)^(1/D) the raw inverse is not trusted at all: a particle on
 /// a flat free surface has λ ≈ 0.5, and inverting there amplifies noise instead of fixing consistency.
@@ -51,19 +50,18 @@ pub fn blended_inverse<const D: usize>(m: &Mat<D>) -> Mat<D> {
 }
 
 /// [`moment_matrix`] of eight particles in lanes (src/core/lane_rates/), one or two neighbours
-/// a turn (`V`), then each one's B: the list loop's operations in its order, so the same bits.
-struct MomentLanes<'a, V, const D: usize> {
+/// a turn, then each one's B: the list loop's operations in its order, so the same bits.
+struct MomentLanes<'a, const D: usize> {
     parts: &'a Particles<D>,
     groups: &'a CellGroups<D>,
     kernel: &'a Kernel,
-    turn: PhantomData<fn() -> V>,
 }
 
-impl<V: Turn, const D: usize> LaneRate<D> for MomentLanes<'_, V, D> {
+impl<const D: usize> LaneRate<D> for MomentLanes<'_, D> {
     type Out = Mat<D>;
     #[inline(always)]
     #[allow(clippy::needless_range_loop)]
-    fn rate(&self, group: &Group, near: Near) -> [Mat<D>; LANES] {
+    fn rate<V: Turn>(&self, group: &Group, near: Near) -> [Mat<D>; LANES] {
         let parts = self.parts;
         let at = GroupAt::<V, D>::new(self.groups, group);
         let vol = |j: u32| parts.mass[j as usize] / parts.rho[j as usize];
@@ -112,19 +110,12 @@ pub fn update_correction<const D: usize>(
     let mut out = std::mem::take(&mut parts.correction);
     if list.groups.is_built() {
         let groups = &list.groups;
-        let narrow = MomentLanes::<F8, D> {
+        let pass = MomentLanes {
             parts,
             groups,
             kernel,
-            turn: PhantomData,
         };
-        let wide = MomentLanes::<Wide, D> {
-            parts,
-            groups,
-            kernel,
-            turn: PhantomData,
-        };
-        run_widest(&mut out, Some(Mat::IDENTITY), groups, &narrow, &wide);
+        run_widest(&mut out, Some(Mat::IDENTITY), groups, &pass);
         parts.correction = out;
         return list.pair_count() as u64;
     }

@@ -44,8 +44,8 @@ pub fn peers<const D: usize>(parts: &Particles<D>) -> Vec<Peer<D>> {
 }
 
 /// The packed records of the pair loops, kept between passes: the two Riemann passes of every
-/// sub-step pack into the same memory instead of a new allocation each, whose first writes
-/// faulted its pages in (8 % of a 2D step, docs/performance.md).
+/// sub-step pack into the same memory instead of collecting a new `Vec` each (8 % of a 2D
+/// step's samples as a collect, 2.4 % as this fill; docs/decisions.md).
 #[derive(Default)]
 pub struct PeerRecords<const D: usize>(Vec<Peer<D>>);
 

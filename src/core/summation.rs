@@ -4,7 +4,7 @@
 //! integrating the continuity equation drifts from the particles' actual spacing.
 
 use super::grid::{CellGroups, Group, Near, NeighbourList};
-use super::lane_rates::{GroupAt, LaneRate, Wide, run_widest, turns};
+use super::lane_rates::{GroupAt, LaneRate, run_widest, turns};
 use super::lanes::{F8, LANES, Real, Turn};
 use super::pair_sides::wall_lift_of;
 use super::particles::{Kind, Particles};
@@ -12,7 +12,6 @@ use super::rates::wall_lift;
 use super::riemann::WallPressure;
 use super::scheme::Scheme;
 use rayon::prelude::*;
-use std::marker::PhantomData;
 
 /// ρ_i ← max(ρ_sum, ρ0) for liquids, ρ_sum for gases (the caller refreshes p and c), where the
 /// wall particles in i's support carry i's own mirrored state, as in the pair loops: a wall
@@ -41,23 +40,14 @@ pub fn reinitialise_density<const D: usize>(
     if list.groups.is_built() {
         let groups = &list.groups;
         let mut rho = parts.rho.clone();
-        let narrow = SummationLanes::<F8, D> {
+        let pass = SummationLanes {
             parts,
             groups,
             scheme,
             floor,
             clamped,
-            turn: PhantomData,
         };
-        let wide = SummationLanes::<Wide, D> {
-            parts,
-            groups,
-            scheme,
-            floor,
-            clamped,
-            turn: PhantomData,
-        };
-        run_widest(&mut rho, None, groups, &narrow, &wide);
+        run_widest(&mut rho, None, groups, &pass);
         parts.rho = rho;
         return list.pair_count() as u64;
     }
@@ -98,20 +88,19 @@ pub fn reinitialise_density<const D: usize>(
 }
 
 /// [`reinitialise_density`] in lanes (src/core/lane_rates/), one phase, one or two neighbours a
-/// turn (`V`): the list loop's operations in its order, so the same bits.
-struct SummationLanes<'a, V, const D: usize> {
+/// turn: the list loop's operations in its order, so the same bits.
+struct SummationLanes<'a, const D: usize> {
     parts: &'a Particles<D>,
     groups: &'a CellGroups<D>,
     scheme: &'a Scheme<D>,
     floor: f32,
     clamped: bool,
-    turn: PhantomData<fn() -> V>,
 }
 
-impl<V: Turn, const D: usize> LaneRate<D> for SummationLanes<'_, V, D> {
+impl<const D: usize> LaneRate<D> for SummationLanes<'_, D> {
     type Out = f32;
     #[inline(always)]
-    fn rate(&self, group: &Group, near: Near) -> [f32; LANES] {
+    fn rate<V: Turn>(&self, group: &Group, near: Near) -> [f32; LANES] {
         let (parts, scheme, k) = (self.parts, self.scheme, F8::splat);
         let kernel = &scheme.kernel;
         let at = GroupAt::<V, D>::new(self.groups, group);

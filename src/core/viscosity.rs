@@ -9,14 +9,13 @@
 //! the law of the wall's viscosity instead (`log_law_viscosity`).
 
 use super::grid::{CellGroups, Group, Near, NeighbourList};
-use super::lane_rates::{GroupAt, LaneRate, Wide, run_widest, scaled_vects, turns};
+use super::lane_rates::{GroupAt, LaneRate, run_widest, scaled_vects, turns};
 use super::lanes::{F8, LANES, Real, Turn, lanes_of};
 use super::particles::{Kind, Particles};
 use super::scheme::{CLOSE_PAIR, Scheme, TurbulenceModel};
 use super::turbulence::wall_friction;
 use super::vector::Vect;
 use rayon::prelude::*;
-use std::marker::PhantomData;
 
 /// Writes the viscous acceleration into `acc_prior`. Returns pair evaluations.
 pub fn viscous_acceleration<const D: usize>(
@@ -33,21 +32,13 @@ pub fn viscous_acceleration<const D: usize>(
     let eps = CLOSE_PAIR * scheme.h();
     let mut out = std::mem::take(&mut parts.acc_prior);
     if list.groups.is_built() && scheme.turbulence.is_none() {
-        let narrow = ViscousLanes::<F8, D> {
+        let pass = ViscousLanes {
             parts,
             groups: &list.groups,
             scheme,
             eps,
-            turn: PhantomData,
         };
-        let wide = ViscousLanes::<Wide, D> {
-            parts,
-            groups: &list.groups,
-            scheme,
-            eps,
-            turn: PhantomData,
-        };
-        run_widest(&mut out, Some(Vect::ZERO), &list.groups, &narrow, &wide);
+        run_widest(&mut out, Some(Vect::ZERO), &list.groups, &pass);
         parts.acc_prior = out;
         return list.pair_count() as u64;
     }
@@ -116,22 +107,21 @@ pub fn viscous_acceleration<const D: usize>(
     list.pair_count() as u64
 }
 
-/// [`viscous_acceleration`] in lanes (src/core/lane_rates/), one or two neighbours a turn
-/// (`V`), for one phase without `Turbulence` (every pair's viscosity the mean of its two, a
-/// wall's the fluid particle's own): the list loop's operations in its order, so the same bits.
-struct ViscousLanes<'a, V, const D: usize> {
+/// [`viscous_acceleration`] in lanes (src/core/lane_rates/), one or two neighbours a turn,
+/// for one phase without `Turbulence` (every pair's viscosity the mean of its two, a wall's the
+/// fluid particle's own): the list loop's operations in its order, so the same bits.
+struct ViscousLanes<'a, const D: usize> {
     parts: &'a Particles<D>,
     groups: &'a CellGroups<D>,
     scheme: &'a Scheme<D>,
     eps: f32,
-    turn: PhantomData<fn() -> V>,
 }
 
-impl<V: Turn, const D: usize> LaneRate<D> for ViscousLanes<'_, V, D> {
+impl<const D: usize> LaneRate<D> for ViscousLanes<'_, D> {
     type Out = Vect<D>;
     #[inline(always)]
     #[allow(clippy::needless_range_loop)]
-    fn rate(&self, group: &Group, near: Near) -> [Vect<D>; LANES] {
+    fn rate<V: Turn>(&self, group: &Group, near: Near) -> [Vect<D>; LANES] {
         let (parts, scheme) = (self.parts, self.scheme);
         let at = GroupAt::<V, D>::new(self.groups, group);
         let mu = scheme.viscosity;

@@ -9,7 +9,7 @@
 
 mod pass;
 
-pub(crate) use pass::{GroupAt, LaneNeighbour, LaneRate, Wide, run_widest, scaled_vects, turns};
+pub(crate) use pass::{GroupAt, LaneNeighbour, LaneRate, run_widest, scaled_vects, turns};
 use super::grid::{CellGroups, Group, Near, NeighbourList};
 use super::lanes::{F8, LANES, Real, Turn, lanes_of};
 use super::pair_sides::{Other, Own, Peer, dot, pair_sides, relative_velocity};
@@ -17,7 +17,6 @@ use super::reconstruction::Reconstruction;
 use super::riemann::Interface;
 use super::scheme::Scheme;
 use super::vector::{Mat, Vect};
-use std::marker::PhantomData;
 
 /// Whether a run's pair loops take the lane form: where the wider instruction set runs
 /// (src/core/wide.rs), for a fixed smoothing length, one phase, no periodic seam and no
@@ -183,12 +182,12 @@ struct Inputs<'a, const D: usize> {
     scheme: &'a Scheme<D>,
 }
 
-struct Momentum<'a, V, const D: usize>(Inputs<'a, D>, PhantomData<fn() -> V>);
+struct Momentum<'a, const D: usize>(Inputs<'a, D>);
 
-impl<V: Turn, const D: usize> LaneRate<D> for Momentum<'_, V, D> {
+impl<const D: usize> LaneRate<D> for Momentum<'_, D> {
     type Out = Vect<D>;
     #[inline(always)]
-    fn rate(&self, group: &Group, near: Near) -> [Vect<D>; LANES] {
+    fn rate<V: Turn>(&self, group: &Group, near: Near) -> [Vect<D>; LANES] {
         let g = self.0.lanes::<V>(group);
         let mut force = [F8::splat(0.0); D];
         self.0.for_each_pair(
@@ -222,26 +221,19 @@ pub(super) fn momentum_lanes<const D: usize>(
         normals,
         scheme,
     };
-    run_widest(
-        acc,
-        Some(Vect::ZERO),
-        groups,
-        &Momentum::<F8, D>(inputs, PhantomData),
-        &Momentum::<Wide, D>(inputs, PhantomData),
-    );
+    run_widest(acc, Some(Vect::ZERO), groups, &Momentum(inputs));
     list.pair_count() as u64
 }
 
-struct Continuity<'a, V, const D: usize> {
+struct Continuity<'a, const D: usize> {
     inputs: Inputs<'a, D>,
     correction: &'a [Mat<D>],
-    turn: PhantomData<fn() -> V>,
 }
 
-impl<V: Turn, const D: usize> LaneRate<D> for Continuity<'_, V, D> {
+impl<const D: usize> LaneRate<D> for Continuity<'_, D> {
     type Out = f32;
     #[inline(always)]
-    fn rate(&self, group: &Group, near: Near) -> [f32; LANES] {
+    fn rate<V: Turn>(&self, group: &Group, near: Near) -> [f32; LANES] {
         let g = self.inputs.lanes::<V>(group);
         let at: [&[[f32; D]; D]; LANES] = std::array::from_fn(
             #[inline(always)]
@@ -285,17 +277,8 @@ pub(super) fn continuity_lanes<const D: usize>(
         normals,
         scheme,
     };
-    let narrow = Continuity::<F8, D> {
-        inputs,
-        correction,
-        turn: PhantomData,
-    };
-    let wide = Continuity::<Wide, D> {
-        inputs,
-        correction,
-        turn: PhantomData,
-    };
-    run_widest(drho, Some(0.0), groups, &narrow, &wide);
+    let pass = Continuity { inputs, correction };
+    run_widest(drho, Some(0.0), groups, &pass);
     list.pair_count() as u64
 }
 

@@ -148,12 +148,13 @@ pub(crate) fn turns<V: Turn, P>(
     }
 }
 
-/// A rate computed eight lanes at a time: each group's lanes' values from its neighbours.
-/// A trait, not a closure: a closure reached through a reference is compiled out of line, in
-/// the baseline instruction set, where the AVX form's operations are calls.
+/// A rate computed eight lanes at a time: each group's lanes' values from its neighbours, in
+/// turns of `V` (one neighbour a turn, or two). A trait, not a closure: a closure reached
+/// through a reference is compiled out of line, in the baseline instruction set, where the AVX
+/// form's operations are calls.
 pub(crate) trait LaneRate<const D: usize>: Sync {
     type Out: Copy + Send + Sync;
-    fn rate(&self, group: &Group, near: Near) -> [Self::Out; LANES];
+    fn rate<V: Turn>(&self, group: &Group, near: Near) -> [Self::Out; LANES];
 }
 
 /// Runs `pass` for every group in parallel, in the instruction-set form of `V` (a pass whose
@@ -173,13 +174,13 @@ fn run_groups_in<V: Turn, const D: usize, R: LaneRate<D>>(
         .for_each(|(chunk, out)| {
             V::run(
                 #[inline(always)]
-                || run_chunk(chunk, out, rest, pass),
+                || run_chunk::<V, D, R>(chunk, out, rest, pass),
             )
         });
 }
 
 #[inline(always)]
-fn run_chunk<const D: usize, R: LaneRate<D>>(
+fn run_chunk<V: Turn, const D: usize, R: LaneRate<D>>(
     chunk: &GroupChunk,
     out: &mut [R::Out],
     rest: Option<R::Out>,
@@ -189,19 +190,12 @@ fn run_chunk<const D: usize, R: LaneRate<D>>(
         out.fill(v);
     }
     for (g, group) in chunk.groups.iter().enumerate() {
-        let v = pass.rate(group, chunk.near_of(g));
+        let v = pass.rate::<V>(group, chunk.near_of(g));
         for k in 0..group.len as usize {
             out[group.lanes[k] as usize - chunk.lo] = v[k];
         }
     }
 }
-
-/// The turn of two neighbours where there is one (x86-64 with AVX-512, chosen at run time),
-/// else of one.
-#[cfg(target_arch = "x86_64")]
-pub(crate) type Wide = F16;
-#[cfg(not(target_arch = "x86_64"))]
-pub(crate) type Wide = F8;
 
 /// Whether the lane passes take two neighbours a turn: where the AVX-512 form runs (and, in
 /// the lane passes' tests, unless a test asks for the one-neighbour turns).
@@ -212,25 +206,20 @@ fn two_neighbour_turns() -> bool {
     on
 }
 
-/// A lane pass over every group ([`run_groups_in`]) in the widest turn: `wide` (two neighbours a turn, `F16`) where
-/// src/core/wide.rs runs the AVX-512 form, `narrow` (one, `F8`) elsewhere; the same pass over
-/// either, so the same bits.
-pub(crate) fn run_widest<const D: usize, T: Copy + Send + Sync, R8, R16>(
-    out: &mut [T],
-    rest: Option<T>,
+/// Runs `pass` over every group ([`run_groups_in`]) in the widest turn: two neighbours a turn
+/// (`F16`) where src/core/wide.rs runs the AVX-512 form, one (`F8`) elsewhere; the same
+/// operations either way, so the same bits.
+pub(crate) fn run_widest<const D: usize, R: LaneRate<D>>(
+    out: &mut [R::Out],
+    rest: Option<R::Out>,
     groups: &CellGroups<D>,
-    narrow: &R8,
-    wide: &R16,
-) where
-    R8: LaneRate<D, Out = T>,
-    R16: LaneRate<D, Out = T>,
-{
+    pass: &R,
+) {
     #[cfg(target_arch = "x86_64")]
     if two_neighbour_turns() {
-        return run_groups_in::<F16, D, R16>(out, rest, groups, wide);
+        return run_groups_in::<F16, D, R>(out, rest, groups, pass);
     }
-    let _ = wide;
-    run_groups_in::<F8, D, R8>(out, rest, groups, narrow)
+    run_groups_in::<F8, D, R>(out, rest, groups, pass)
 }
 
 /// Each lane's vector `v·f`, the lanes taken apart into one `Vect` per particle.
