@@ -74,34 +74,40 @@ fn density_at<const D: usize>(
     );
     let (mut sw, mut sw_h) = (0.0f32, 0.0f32);
     let support = kernel.support();
-    grid.for_each_near(xi, |j| {
-        if j == i {
-            return;
-        }
-        let mut d: Vect<D> = parts.pos[j] - xi;
-        if let Some(b) = &scheme.periodic {
-            d = b.nearest_image(d);
-        }
-        let r = d.norm();
-        if r >= support || r == 0.0 {
-            return;
-        }
-        let (w, w_h) = (kernel.value(r), kernel.dh(r));
-        match parts.kind[j] {
-            Kind::Fluid => {
-                sf += parts.mass[j] * w;
-                sf_h += parts.mass[j] * w_h;
+    // Inlined by force: left to the compiler it was once a call per candidate (5 % more
+    // instructions in the gas bench case, callgrind; docs/performance.md).
+    grid.for_each_near(
+        xi,
+        #[inline(always)]
+        |j| {
+            if j == i {
+                return;
             }
-            // The scene check keeps `Air` and `AdaptiveSmoothingLength` apart.
-            Kind::Air => {}
-            Kind::Boundary(owner) => {
-                let v = parts.mass[j] / parts.rho[j]
-                    * (1.0 + wall_lift(scheme, owner, d / r, r) * inv_c2);
-                sw += v * w;
-                sw_h += v * w_h;
+            let mut d: Vect<D> = parts.pos[j] - xi;
+            if let Some(b) = &scheme.periodic {
+                d = b.nearest_image(d);
             }
-        }
-    });
+            let r = d.norm();
+            if r >= support || r == 0.0 {
+                return;
+            }
+            let (w, w_h) = (kernel.value(r), kernel.dh(r));
+            match parts.kind[j] {
+                Kind::Fluid => {
+                    sf += parts.mass[j] * w;
+                    sf_h += parts.mass[j] * w_h;
+                }
+                // The scene check keeps `Air` and `AdaptiveSmoothingLength` apart.
+                Kind::Air => {}
+                Kind::Boundary(owner) => {
+                    let v = parts.mass[j] / parts.rho[j]
+                        * (1.0 + wall_lift(scheme, owner, d / r, r) * inv_c2);
+                    sw += v * w;
+                    sw_h += v * w_h;
+                }
+            }
+        },
+    );
     // The particle's own volume is in its support whatever the walls fill (as in the fixed-h sum).
     let free = (1.0 - sw).max(parts.mass[i] / parts.rho[i] * kernel.value(0.0));
     let rho = sf / free;

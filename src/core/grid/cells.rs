@@ -165,11 +165,12 @@ impl<const D: usize> CellGrid<D> {
     }
 
     /// Calls `f(j)` for every particle in the cells around point `x` (candidates within one cell).
+    #[inline(always)]
     pub fn for_each_near(&self, x: Vect<D>, mut f: impl FnMut(usize)) {
         if self.cell_start.len() < 2 {
             return;
         }
-        self.for_each_candidate_run(self.coords(x), |run| run.for_each(&mut f));
+        self.for_each_candidate_run(self.coords(x), #[inline(always)] |run| run.for_each(&mut f));
     }
 
     /// Calls `f(range)` for each contiguous run of candidate neighbours of a point in cell `c`:
