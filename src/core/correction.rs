@@ -66,12 +66,13 @@ impl<const D: usize> LaneRate<D> for MomentLanes<'_, D> {
         let at = GroupAt::<V, D>::new(self.groups, group);
         let vol = |j: u32| parts.mass[j as usize] / parts.rho[j as usize];
         let mut m = [[F8::splat(0.0); D]; D];
-        turns::<V, _>(
+        turns::<V, _, _>(
             near,
             |_, _| true,
             #[inline(always)]
-            |a, b| {
-                let n = at.neighbours(self.groups, self.kernel, a, b);
+            |a, b| at.neighbours(self.groups, self.kernel, a, b),
+            #[inline(always)]
+            |a, b, n| {
                 let s = V::of_two(vol(a.0), vol(b.0)) * n.r * n.dw;
                 (n, s)
             },

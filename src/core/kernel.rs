@@ -64,6 +64,20 @@ impl Kernel {
         }
     }
 
+    /// This kernel with its kind and dimension restated as `kind` and `dim`, which must be its
+    /// own: a caller that names them as constants lets the compiler drop the matches on them
+    /// (src/core/lane_rates/pins.rs).
+    #[inline(always)]
+    pub(crate) fn restated(&self, kind: KernelKind, dim: usize) -> Self {
+        debug_assert!(self.kind == kind && self.dim as usize == dim);
+        Self {
+            kind,
+            one_d: dim == 1,
+            dim: dim as u8,
+            ..*self
+        }
+    }
+
     /// ∂W/∂h at fixed r: −(d W + r ∂W/∂r)/h (W depends on r and h only through q = r/h and the
     /// 1/h^d normalisation). The grad-h terms of an adaptive smoothing length are sums of it.
     #[inline]

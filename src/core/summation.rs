@@ -114,12 +114,14 @@ impl<const D: usize> LaneRate<D> for SummationLanes<'_, D> {
         // Two neighbours share a turn if one branch serves both: both fluid, or both walls of
         // one solid (its lift).
         let kind = |j: u32| parts.kind[j as usize];
-        turns::<V, _>(
+        turns::<V, _, _>(
             near,
             #[inline(always)]
             |a, b| kind(a) == kind(b),
             #[inline(always)]
-            |a, b| (at.neighbours(self.groups, kernel, a, b), b.0),
+            |a, b| at.neighbours(self.groups, kernel, a, b),
+            #[inline(always)]
+            |_, b, n| (n, b.0),
             #[inline(always)]
             |(n, b)| {
                 let (a, b) = (n.j as usize, *b as usize);

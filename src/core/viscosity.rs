@@ -138,13 +138,14 @@ impl<const D: usize> LaneRate<D> for ViscousLanes<'_, D> {
                 / (2.0 * mu)
         };
         let mut sum = [F8::splat(0.0); D];
-        turns::<V, _>(
+        turns::<V, _, _>(
             near,
             #[inline(always)]
             |a, b| wall(a) == wall(b),
             #[inline(always)]
-            |a, b| {
-                let n = at.neighbours(self.groups, &scheme.kernel, a, b);
+            |a, b| at.neighbours(self.groups, &scheme.kernel, a, b),
+            #[inline(always)]
+            |a, b, n| {
                 let vol = V::of_two(parts.volume(a.0 as usize), parts.volume(b.0 as usize));
                 let k = vol * n.dw / (n.r + V::splat(self.eps));
                 let (va, vb) = (parts.vel[a.0 as usize], parts.vel[b.0 as usize]);

@@ -8,9 +8,12 @@
 #![allow(clippy::needless_range_loop)]
 
 mod pass;
+mod pins;
 
 pub(crate) use pass::{GroupAt, LaneNeighbour, LaneRate, run_widest, scaled_vects, turns};
 use super::grid::{CellGroups, Group, Near, NeighbourList};
+use pins::{Pins, PinnedRun, with_pins};
+use std::marker::PhantomData;
 use super::lanes::{F8, LANES, Real, Turn, lanes_of};
 use super::pair_sides::{Other, Own, Peer, dot, pair_sides, relative_velocity};
 use super::reconstruction::Reconstruction;
@@ -81,7 +84,7 @@ struct GroupLanes<'g, V: Turn, const D: usize> {
     rho: F8,
 }
 
-impl<const D: usize> Inputs<'_, D> {
+impl<const D: usize, P: Pins> Inputs<'_, D, P> {
     #[inline(always)]
     fn lanes<'g, V: Turn>(&self, group: &'g Group) -> GroupLanes<'g, V, D> {
         GroupLanes {
@@ -110,14 +113,20 @@ impl<const D: usize> Inputs<'_, D> {
     /// The pairs of the group's lanes with neighbours `a` and `b` (`b` ignored by an [`F8`]
     /// turn; of [`Self::same_kind`] as `a`), solved in every lane.
     #[inline(always)]
-    fn solve<V: Turn>(&self, g: &GroupLanes<V, D>, a: (u32, u8), b: (u32, u8)) -> LanePair<V, D> {
+    fn solve<V: Turn>(
+        &self,
+        g: &GroupLanes<V, D>,
+        a: (u32, u8),
+        b: (u32, u8),
+        at: LaneNeighbour<V, D>,
+    ) -> LanePair<V, D> {
         let Inputs {
-            groups,
             peers,
             normals,
             scheme,
+            ..
         } = *self;
-        let at = g.at.neighbours(groups, &scheme.kernel, a, b);
+        let kernel = P::kernel::<D>(&scheme.kernel);
         let (pa, pb) = (&peers[a.0 as usize], &peers[b.0 as usize]);
         // No closures here: one left out of line runs in the baseline instruction set.
         let wall = if pa.is_wall() {
@@ -140,11 +149,9 @@ impl<const D: usize> Inputs<'_, D> {
         };
         let own = &g.own;
         let (left, right, v_j, head) = pair_sides(scheme, own, &other, at.r, &at.unit);
-        let riemann = scheme.riemann.for_pair(pa.is_wall());
-        let h = V::splat(scheme.kernel.h);
-        let star = scheme
-            .pair_scheme
-            .solve(&riemann, &left, &right, at.r, h, head);
+        let riemann = P::riemann(&scheme.riemann, pa.is_wall());
+        let h = V::splat(kernel.h);
+        let star = P::pair_scheme(&scheme.pair_scheme).solve(&riemann, &left, &right, at.r, h, head);
         let rel = relative_velocity(own, &v_j, &at.unit, &left, &right, star.u_star);
         LanePair {
             at,
@@ -163,28 +170,60 @@ impl<const D: usize> Inputs<'_, D> {
         near: Near,
         add: impl FnMut(&LanePair<V, D>),
     ) {
-        turns::<V, _>(
+        // The run's kernel with its kind a constant where pinned.
+        let kernel = P::kernel::<D>(&self.scheme.kernel);
+        turns::<V, _, _>(
             near,
             #[inline(always)]
             |a, b| self.same_kind(a, b),
             #[inline(always)]
-            |a, b| self.solve(g, a, b),
+            |a, b| g.at.neighbours(self.groups, &kernel, a, b),
+            #[inline(always)]
+            |a, b, at| self.solve(g, a, b, at),
             add,
         )
     }
 }
-/// What both lane passes read.
-#[derive(Clone, Copy)]
-struct Inputs<'a, const D: usize> {
+/// What both lane passes read, and how they read the run's options (`P`).
+struct Inputs<'a, const D: usize, P> {
     groups: &'a CellGroups<D>,
     peers: &'a [Peer<D>],
     normals: &'a [Vect<D>],
     scheme: &'a Scheme<D>,
+    pins: PhantomData<fn() -> P>,
 }
 
-struct Momentum<'a, const D: usize>(Inputs<'a, D>);
+impl<const D: usize, P> Clone for Inputs<'_, D, P> {
+    fn clone(&self) -> Self {
+        *self
+    }
+}
 
-impl<const D: usize> LaneRate<D> for Momentum<'_, D> {
+impl<const D: usize, P> Copy for Inputs<'_, D, P> {}
+
+impl<'a, const D: usize> Inputs<'a, D, ()> {
+    /// The inputs read with the pins `P`.
+    fn pinned<P: Pins>(self) -> Inputs<'a, D, P> {
+        let Inputs {
+            groups,
+            peers,
+            normals,
+            scheme,
+            ..
+        } = self;
+        Inputs {
+            groups,
+            peers,
+            normals,
+            scheme,
+            pins: PhantomData,
+        }
+    }
+}
+
+struct Momentum<'a, const D: usize, P>(Inputs<'a, D, P>);
+
+impl<const D: usize, P: Pins> LaneRate<D> for Momentum<'_, D, P> {
     type Out = Vect<D>;
     #[inline(always)]
     fn rate<V: Turn>(&self, group: &Group, near: Near) -> [Vect<D>; LANES] {
@@ -220,17 +259,32 @@ pub(super) fn momentum_lanes<const D: usize>(
         peers,
         normals,
         scheme,
+        pins: PhantomData,
     };
-    run_widest(acc, Some(Vect::ZERO), groups, &Momentum(inputs));
+    with_pins(scheme, MomentumRun { acc, inputs });
     list.pair_count() as u64
 }
 
-struct Continuity<'a, const D: usize> {
-    inputs: Inputs<'a, D>,
+/// The momentum pass, to run with the pins of the run's options.
+struct MomentumRun<'a, 'o, const D: usize> {
+    acc: &'o mut [Vect<D>],
+    inputs: Inputs<'a, D, ()>,
+}
+
+impl<const D: usize> PinnedRun for MomentumRun<'_, '_, D> {
+    type Out = ();
+    fn run<P: Pins>(self) {
+        let pass = Momentum(self.inputs.pinned::<P>());
+        run_widest(self.acc, Some(Vect::ZERO), self.inputs.groups, &pass);
+    }
+}
+
+struct Continuity<'a, const D: usize, P> {
+    inputs: Inputs<'a, D, P>,
     correction: &'a [Mat<D>],
 }
 
-impl<const D: usize> LaneRate<D> for Continuity<'_, D> {
+impl<const D: usize, P: Pins> LaneRate<D> for Continuity<'_, D, P> {
     type Out = f32;
     #[inline(always)]
     fn rate<V: Turn>(&self, group: &Group, near: Near) -> [f32; LANES] {
@@ -276,10 +330,28 @@ pub(super) fn continuity_lanes<const D: usize>(
         peers,
         normals,
         scheme,
+        pins: PhantomData,
     };
-    let pass = Continuity { inputs, correction };
-    run_widest(drho, Some(0.0), groups, &pass);
+    with_pins(scheme, ContinuityRun { drho, correction, inputs });
     list.pair_count() as u64
+}
+
+/// The continuity pass, to run with the pins of the run's options.
+struct ContinuityRun<'a, 'o, const D: usize> {
+    drho: &'o mut [f32],
+    correction: &'a [Mat<D>],
+    inputs: Inputs<'a, D, ()>,
+}
+
+impl<const D: usize> PinnedRun for ContinuityRun<'_, '_, D> {
+    type Out = ();
+    fn run<P: Pins>(self) {
+        let pass = Continuity {
+            inputs: self.inputs.pinned::<P>(),
+            correction: self.correction,
+        };
+        run_widest(self.drho, Some(0.0), self.inputs.groups, &pass);
+    }
 }
 
 #[cfg(test)]

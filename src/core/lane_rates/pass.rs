@@ -110,41 +110,70 @@ fn two_per_turn<P>(
     }
 }
 
-/// `add(pair(a, b))` for each turn of a group's lanes with the neighbours in `near`, in order:
-/// with [`F8`] one neighbour a turn (`b` is `a` hitting no lane), two turns in flight
-/// ([`two_per_turn`]); with `F16` two neighbours a turn where the next one is of the same kind
-/// (`same_kind`: the same branch of the pair formula for both), else one alone, its second copy
-/// of the lanes hitting nothing.
+/// `add(finish(a, b, geometry(a, b)))` for each turn of a group's lanes with the neighbours in
+/// `near`, in order: with [`F8`] one neighbour a turn (`b` is `a` hitting no lane), two turns in
+/// flight ([`two_per_turn`]); with `F16` two neighbours a turn where the next one is of the same
+/// kind (`same_kind`: the same branch of the pair formula for both), else one alone, its second
+/// copy of the lanes hitting nothing. A turn is taken in two parts, its pair geometry and the
+/// rest, and the next turn's geometry is begun before this one is finished: its square root and
+/// division then overlap this turn's formula instead of waiting behind it.
 #[inline(always)]
-pub(crate) fn turns<V: Turn, P>(
+pub(crate) fn turns<V: Turn, G, P>(
     near: Near,
     same_kind: impl Fn(u32, u32) -> bool,
-    mut pair: impl FnMut((u32, u8), (u32, u8)) -> P,
+    mut geometry: impl FnMut((u32, u8), (u32, u8)) -> G,
+    mut finish: impl FnMut((u32, u8), (u32, u8), G) -> P,
     mut add: impl FnMut(&P),
 ) {
     if V::NEIGHBOURS == 1 {
         return two_per_turn(
             near,
             #[inline(always)]
-            |j, hits| pair((j, hits), (j, 0)),
+            |j, hits| {
+                let (a, b) = ((j, hits), (j, 0));
+                let g = geometry(a, b);
+                finish(a, b, g)
+            },
             add,
         );
     }
+    // One turn in flight beside the next one's geometry: two whole turns (as the one-neighbour
+    // form keeps two pairs) ran at 0.86× in 2D and 0.77× in 3D (docs/performance.md), their
+    // state no longer in registers.
+    let n = near.js.len();
+    if n == 0 {
+        return;
+    }
+    let mut k = 0;
+    let (mut a, mut b) = next_turn(near, &same_kind, &mut k);
+    let mut g = geometry(a, b);
+    while k < n {
+        let (a2, b2) = next_turn(near, &same_kind, &mut k);
+        let g2 = geometry(a2, b2);
+        add(&finish(a, b, g));
+        (a, b, g) = (a2, b2, g2);
+    }
+    add(&finish(a, b, g));
+}
+
+/// The neighbours of the turn at `near`'s entry `k` (the second hitting no lane where the next
+/// entry is of another kind), and `k` past them.
+#[inline(always)]
+#[allow(clippy::type_complexity)]
+fn next_turn(
+    near: Near,
+    same_kind: &impl Fn(u32, u32) -> bool,
+    k: &mut usize,
+) -> ((u32, u8), (u32, u8)) {
     let n = near.js.len();
     let (js, hits) = (near.js, &near.hits[..n]);
-    // One turn in flight: two (as the one-neighbour form keeps two pairs) ran at 0.86× in
-    // 2D and 0.77× in 3D (docs/performance.md), its state no longer in registers.
-    let mut k = 0;
-    while k < n {
-        let a = (js[k], hits[k]);
-        let b = if k + 1 < n && same_kind(js[k], js[k + 1]) {
-            k += 2;
-            (js[k - 1], hits[k - 1])
-        } else {
-            k += 1;
-            (a.0, 0)
-        };
-        add(&pair(a, b));
+    let a = (js[*k], hits[*k]);
+    if *k + 1 < n && same_kind(js[*k], js[*k + 1]) {
+        *k += 2;
+        (a, (js[*k - 1], hits[*k - 1]))
+    } else {
+        *k += 1;
+        (a, (a.0, 0))
     }
 }
 

@@ -14,6 +14,9 @@
 //! Broken once each (2026-12-24): the lane continuity's B·e taken with B transposed → (2) fails
 //! at dρ/dt in 2D and 3D; the lane build's e as d/r (one division) instead of d·(1/r) → (1)
 //! fails at e. (A build testing r² ≤ support² passes: no jittered pair sits exactly at 2h.)
+//! The option sets run the lane passes through their pinned forms (src/core/lane_rates/pins.rs)
+//! or the run-time one; broken once (2026-12-25): the limiter's runs given the
+//! full-dissipation form → (2) fails in 2D and 3D.
 
 use super::*;
 use crate::core::eos::{Eos, EquationOfState};
