@@ -126,7 +126,6 @@ impl<const D: usize, P: Pins> Inputs<'_, D, P> {
             scheme,
             ..
         } = *self;
-        let kernel = P::kernel::<D>(&scheme.kernel);
         let (pa, pb) = (&peers[a.0 as usize], &peers[b.0 as usize]);
         // No closures here: one left out of line runs in the baseline instruction set.
         let wall = if pa.is_wall() {
@@ -150,7 +149,7 @@ impl<const D: usize, P: Pins> Inputs<'_, D, P> {
         let own = &g.own;
         let (left, right, v_j, head) = pair_sides(scheme, own, &other, at.r, &at.unit);
         let riemann = P::riemann(&scheme.riemann, pa.is_wall());
-        let h = V::splat(kernel.h);
+        let h = V::splat(scheme.kernel.h);
         let star = P::pair_scheme(&scheme.pair_scheme).solve(&riemann, &left, &right, at.r, h, head);
         let rel = relative_velocity(own, &v_j, &at.unit, &left, &right, star.u_star);
         LanePair {
