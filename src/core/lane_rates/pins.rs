@@ -39,15 +39,18 @@ impl Pins for Runtime {
 }
 
 /// The pair scheme of a [`Pinned`] form: the Riemann pairs with the limiter's dissipation (its
-/// η read from the run), with the full dissipation, or the classic scheme (its α read from the
-/// run).
+/// η read from the run), with the full dissipation, the classic scheme (its α read from the
+/// run), or the seed paper's Riemann pairs (`SEED`: full dissipation, Roe's impedance and the
+/// total pressure jump, as scenes/dam_break_obstacle_2d.ron and _3d.ron run them).
 pub(crate) const LIMITER: u8 = 0;
 pub(crate) const FULL: u8 = 1;
 pub(crate) const CLASSIC: u8 = 2;
+pub(crate) const SEED: u8 = 3;
 
 /// A run's options with the kernel (the Wendland kernel or the cubic spline, `WENDLAND`) and
-/// the pair scheme (`SCHEME`) pinned; Riemann pairs take the impedance ρ̄c̄, the dynamic
-/// pressure jump and one dissipation for fluid and wall pairs (the defaults).
+/// the pair scheme (`SCHEME`) pinned; Riemann pairs take one dissipation for fluid and wall
+/// pairs and, but for the seed's, the impedance ρ̄c̄ and the dynamic pressure jump (the
+/// defaults).
 pub(crate) struct Pinned<const WENDLAND: bool, const SCHEME: u8>;
 
 impl<const WENDLAND: bool, const SCHEME: u8> Pins for Pinned<WENDLAND, SCHEME> {
@@ -83,16 +86,21 @@ impl<const WENDLAND: bool, const SCHEME: u8> Pins for Pinned<WENDLAND, SCHEME> {
             Dissipation::LowDissipation { eta } => eta,
             Dissipation::Full => f32::NAN,
         };
-        let dissipation = if SCHEME == FULL {
-            Dissipation::Full
-        } else {
+        let dissipation = if SCHEME == LIMITER {
             Dissipation::LowDissipation { eta }
+        } else {
+            Dissipation::Full
+        };
+        let (impedance, pressure_jump) = if SCHEME == SEED {
+            (Impedance::Roe, PressureJump::Total)
+        } else {
+            (Impedance::MeanDensitySoundSpeed, PressureJump::Dynamic)
         };
         RiemannOptions {
-            impedance: Impedance::MeanDensitySoundSpeed,
+            impedance,
             dissipation,
             wall_pressure: options.wall_pressure,
-            pressure_jump: PressureJump::Dynamic,
+            pressure_jump,
             wall_dissipation: None,
             reconstruction: Reconstruction::None,
         }
@@ -106,28 +114,36 @@ pub(crate) trait PinnedRun {
 }
 
 /// Runs `pass` with the pinned form of `scheme`'s options, or with [`Runtime`] where they have
-/// none (Riemann pairs with another impedance or pressure jump, or a wall dissipation of their
-/// own).
+/// none (Riemann pairs with another impedance or pressure jump than the defaults' or the
+/// seed's, or a wall dissipation of their own).
 pub(crate) fn with_pins<const D: usize, R: PinnedRun>(scheme: &Scheme<D>, pass: R) -> R::Out {
     let r = &scheme.riemann;
-    let default_riemann = r.impedance == Impedance::MeanDensitySoundSpeed
-        && r.pressure_jump == PressureJump::Dynamic
-        && r.wall_dissipation.is_none()
-        && r.reconstruction == Reconstruction::None;
+    let one_dissipation = r.wall_dissipation.is_none() && r.reconstruction == Reconstruction::None;
+    let kinds = (r.impedance, r.pressure_jump, r.dissipation);
     let wendland = scheme.kernel.kind == KernelKind::WendlandC2;
-    let scheme_kind = match (scheme.pair_scheme, r.dissipation) {
+    let scheme_kind = match (scheme.pair_scheme, kinds) {
         (PairScheme::Classic { .. }, _) => Some(CLASSIC),
-        (PairScheme::Riemann, _) if !default_riemann => None,
-        (PairScheme::Riemann, Dissipation::Full) => Some(FULL),
-        (PairScheme::Riemann, Dissipation::LowDissipation { .. }) => Some(LIMITER),
+        (PairScheme::Riemann, _) if !one_dissipation => None,
+        (PairScheme::Riemann, (Impedance::MeanDensitySoundSpeed, PressureJump::Dynamic, d)) => {
+            Some(match d {
+                Dissipation::Full => FULL,
+                Dissipation::LowDissipation { .. } => LIMITER,
+            })
+        }
+        (PairScheme::Riemann, (Impedance::Roe, PressureJump::Total, Dissipation::Full)) => {
+            Some(SEED)
+        }
+        (PairScheme::Riemann, _) => None,
     };
     match (wendland, scheme_kind) {
         (_, None) => pass.run::<Runtime>(),
         (false, Some(LIMITER)) => pass.run::<Pinned<false, LIMITER>>(),
         (false, Some(FULL)) => pass.run::<Pinned<false, FULL>>(),
+        (false, Some(SEED)) => pass.run::<Pinned<false, SEED>>(),
         (false, Some(_)) => pass.run::<Pinned<false, CLASSIC>>(),
         (true, Some(LIMITER)) => pass.run::<Pinned<true, LIMITER>>(),
         (true, Some(FULL)) => pass.run::<Pinned<true, FULL>>(),
+        (true, Some(SEED)) => pass.run::<Pinned<true, SEED>>(),
         (true, Some(_)) => pass.run::<Pinned<true, CLASSIC>>(),
     }
 }

@@ -16,7 +16,8 @@
 //! fails at e. (A build testing r² ≤ support² passes: no jittered pair sits exactly at 2h.)
 //! The option sets run the lane passes through their pinned forms (src/core/lane_rates/pins.rs)
 //! or the run-time one; broken once (2026-12-25): the limiter's runs given the
-//! full-dissipation form → (2) fails in 2D and 3D.
+//! full-dissipation form → (2) fails in 2D and 3D; the seed's form given the impedance ρ̄c̄
+//! instead of Roe's → (2) fails at dv/dt for Roe, full dissipation and the total jump.
 
 use super::*;
 use crate::core::eos::{Eos, EquationOfState};
