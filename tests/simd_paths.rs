@@ -12,6 +12,9 @@
 //! Broken once (2026-12-24): continuity's sum taken with `mul_add` in the wide form only (what
 //! "use the FMA we have" would do) gave 66018ea22a1463d0 against b4c7ef80795c6b28 on the first
 //! scene and the test failed there; a summary without `pair_loops` failed the form check.
+//! The lane code has no baseline form (src/core/wide.rs's `run_wide`, `run_avx2_form`); broken
+//! once (2026-12-25): `lanes_apply` without its `wide_path` check → the portable runs panic
+//! there ("lane code runs only where AVX2 and FMA do").
 
 use std::path::Path;
 use std::process::Command;

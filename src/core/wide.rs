@@ -4,7 +4,8 @@
 //! every operation is a correctly rounded IEEE one in any form, so all give the same bits.
 //! `SLUICE_PORTABLE=1` forces the baseline form (and with it the list pair loops, not the lane
 //! ones of src/core/lane_rates.rs), `SLUICE_AVX2=1` caps the choice at AVX2; tests/simd_paths.rs
-//! runs scenes each way and compares the state hashes.
+//! runs scenes each way and compares the state hashes. Code that runs only in a wide form (the
+//! lane passes) takes [`run_wide`] or [`run_avx2_form`] instead, and no baseline copy.
 
 /// The instruction set [`run`] takes.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -65,6 +66,39 @@ pub fn run<R>(f: impl FnOnce() -> R) -> R {
         Form::Avx2 => return unsafe { run_avx2(f) },
         Form::Baseline => {}
     }
+    f()
+}
+
+/// Runs `f` in the widest form, for code that runs only where [`wide_path`] holds (the lane
+/// passes and the cell groups they read, src/core/lane_rates/): [`run`] would compile a
+/// baseline copy too, dead code that was a third of the crate's machine code and a good part of
+/// its build time (docs/decisions.md).
+#[inline(always)]
+pub fn run_wide<R>(f: impl FnOnce() -> R) -> R {
+    #[cfg(target_arch = "x86_64")]
+    match form() {
+        // SAFETY: `form` found AVX-512 F and VL (and AVX2, FMA) on this CPU.
+        Form::Avx512 => unsafe { run_avx512(f) },
+        // SAFETY: `form` found AVX2 and FMA on this CPU.
+        Form::Avx2 => unsafe { run_avx2(f) },
+        Form::Baseline => panic!("lane code runs only where AVX2 and FMA do"),
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    f()
+}
+
+/// Runs `f` in the AVX2 and FMA form alone, for code that runs only where [`wide_path`] holds
+/// and needs no more: the one-neighbour lane turns, which run where AVX-512 does not (with
+/// AVX-512 the turns take two neighbours) and in the lane tests.
+#[inline(always)]
+pub fn run_avx2_form<R>(f: impl FnOnce() -> R) -> R {
+    #[cfg(target_arch = "x86_64")]
+    {
+        assert!(wide_path(), "lane code runs only where AVX2 and FMA do");
+        // SAFETY: `form` found AVX2 and FMA on this CPU (it is not `Baseline`).
+        unsafe { run_avx2(f) }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
     f()
 }
 

@@ -207,7 +207,8 @@ pub fn build_lists_and_groups<const D: usize>(
             b.pairs.start.clear();
             b.pairs.pairs.clear();
             b.pairs.start.push(0);
-            crate::core::wide::run(
+            // Built only where the lane passes run: no baseline form.
+            crate::core::wide::run_wide(
                 #[inline(always)]
                 || {
                     let mut members = Vec::with_capacity(LANES);

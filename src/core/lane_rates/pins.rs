@@ -117,6 +117,12 @@ pub(crate) trait PinnedRun {
 /// none (Riemann pairs with another impedance or pressure jump than the defaults' or the
 /// seed's, or a wall dissipation of their own).
 pub(crate) fn with_pins<const D: usize, R: PinnedRun>(scheme: &Scheme<D>, pass: R) -> R::Out {
+    // In 1D the matches alone: the shipped 1D scenes are gas shock tubes with an adaptive h,
+    // which take the list loops, and eight pinned forms per pass there were build time for no
+    // run (docs/decisions.md). A `const` condition, so the compiler never builds them.
+    if const { D == 1 } {
+        return pass.run::<Runtime>();
+    }
     let r = &scheme.riemann;
     let one_dissipation = r.wall_dissipation.is_none() && r.reconstruction == Reconstruction::None;
     let kinds = (r.impedance, r.pressure_jump, r.dissipation);

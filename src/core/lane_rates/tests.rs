@@ -1,5 +1,6 @@
 //! Contract: the lane form changes nothing but speed, with one neighbour a turn (`F8`) and, where
-//! this CPU has AVX-512, two (`F16`). On a jittered 2D and 3D cloud beside two
+//! this CPU has AVX-512, two (`F16`; the one-neighbour turns then run in the AVX2 form, as on
+//! a CPU without AVX-512). On a jittered 2D and 3D cloud beside two
 //! walls (one moving, one accelerating; normals set and zero), with halo-like unlisted particles
 //! and particles moved off their bins after the sort, (1) the lists built with the groups equal
 //! `build_neighbours_except`'s pair for pair, bit for bit (j, r, −dW/dr, e), and (2) the lane

@@ -131,9 +131,11 @@ impl Turn for F8 {
     fn add_in_order(acc: F8, t: Self) -> F8 {
         acc + t
     }
+    /// Only where src/core/wide.rs's `form` is not `Baseline` (the lane passes' condition):
+    /// the AVX2 form alone, since with AVX-512 the passes take `F16`'s two neighbours a turn.
     #[inline(always)]
     fn run<R>(f: impl FnOnce() -> R) -> R {
-        super::wide::run(f)
+        super::wide::run_avx2_form(f)
     }
 }
 
