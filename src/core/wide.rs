@@ -55,18 +55,10 @@ pub fn wide_path() -> bool {
     form() != Form::Baseline
 }
 
-/// Runs `f`, in the form [`form`] names.
+/// Runs `f`, in the form [`form`] names: a wide one as [`run_wide`] runs it, else the baseline.
 #[inline(always)]
 pub fn run<R>(f: impl FnOnce() -> R) -> R {
-    #[cfg(target_arch = "x86_64")]
-    match form() {
-        // SAFETY: `form` found AVX-512 F and VL (and AVX2, FMA) on this CPU.
-        Form::Avx512 => return unsafe { run_avx512(f) },
-        // SAFETY: `form` found AVX2 and FMA on this CPU.
-        Form::Avx2 => return unsafe { run_avx2(f) },
-        Form::Baseline => {}
-    }
-    f()
+    if wide_path() { run_wide(f) } else { f() }
 }
 
 /// Runs `f` in the widest form, for code that runs only where [`wide_path`] holds (the lane
